@@ -50,6 +50,7 @@ mod planar;
 mod plane_cut;
 mod sections;
 mod smooth;
+mod wall;
 
 pub use centerline::{Centerline, Method};
 pub use centroids::centroid_centerline;

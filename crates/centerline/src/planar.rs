@@ -4,10 +4,9 @@ use glam::DVec3;
 use lumen_mesh::{Mesh, Topology, VertexId};
 use rayon::prelude::*;
 
-use crate::plane_cut::{
-    curve_crossings, cut_polygon_edges, polygon_centroid, polygon_section, Plane,
-};
+use crate::plane_cut::{cut_polygon_edges, polygon_centroid, polygon_section, radii_about, Plane};
 use crate::smooth::smooth;
+use crate::wall::wall_section;
 use crate::{Centerline, EndSections, Method, Sections};
 
 /// How many times the cuts are re-aimed along the tangent of the previous pass.
@@ -16,17 +15,15 @@ const PASSES: usize = 3;
 /// and of the output points (chosen on the lumen-synth helices and colon; see the README).
 const TANGENT_SMOOTHING: f64 = 1.0;
 const POINT_SMOOTHING: f64 = 2.0;
-/// Mean cut segment over section radius above which cut points are moved onto the curved
-/// wall (the chords' sagitta, (L / r)² / 8, is then over 3e-4 r).
-const COARSE: f64 = 0.05;
 
 /// Refines the breadth-first sections into cross-sections normal to the centerline.
 ///
 /// Breadth-first rings tilt on bends (the front on the inner wall runs ahead) and their vertex
 /// mean follows vertex density. Here each ring only supplies a starting point and a seed
 /// vertex: the tube is cut by the plane through that point normal to the current tangent
-/// estimate, the cut's polygon is walked face to face from the seed, and its area centroid
-/// becomes the new point. The tangent is then re-estimated from the new points (smoothed by
+/// estimate, the cut's polygon is walked face to face from the seed, and the area centroid of
+/// the section that the smooth wall through it bounds (see `wall_section`) becomes the new
+/// point. The tangent is then re-estimated from the new points (smoothed by
 /// local quadratics) and the cuts repeated; the final points are smoothed the same way. The
 /// ends are the centroids of the boundary loops. A cut that is open (the plane leaves the
 /// tube near an end) or implausible (far from its ring, much longer or much smaller than the
@@ -84,7 +81,7 @@ pub fn planar_centerline(
         let cuts: Vec<Option<(DVec3, f64, f64)>> = kept
             .par_iter()
             .zip(&tangents)
-            .map(|(&i, &t)| {
+            .map(|(&i, &(t, bend))| {
                 let k = stations[i];
                 let p = points[i].expect("kept");
                 let plane = Plane { origin: p, normal: t };
@@ -97,14 +94,12 @@ pub fn planar_centerline(
                 let mut edges = Vec::new();
                 let mut polygon =
                     cut_polygon_edges(mesh, topology, &plane, seed, max_faces, Some(&mut edges))?;
-                let (mut centroid, mut area, mut perimeter) = polygon_centroid(&polygon, t)?;
-                // Where the edges are long against the section, their chords cut inside the
-                // wall unevenly; on finer meshes the sagitta is under 3e-4 r and not worth the
-                // vertex normals.
-                let radius = (area / std::f64::consts::PI).sqrt();
-                if perimeter / polygon.len() as f64 > COARSE * radius {
-                    curve_crossings(mesh, topology, &plane, &mut polygon, &edges);
-                    (centroid, area, perimeter) = polygon_centroid(&polygon, t)?;
+                let (mut centroid, mut area, perimeter) = polygon_centroid(&polygon, t)?;
+                // The chords cut inside the wall, unevenly around the section. The wall
+                // section is taken about the cut's origin, the last pass's point: the passes
+                // re-centre it.
+                if let Some(wall) = wall_section(mesh, &plane, p, bend, &mut polygon, &edges) {
+                    (centroid, area) = wall;
                 }
                 let equivalent = (area / std::f64::consts::PI).sqrt();
                 // A cut far from its ring, much longer than it (the plane ran along the
@@ -117,8 +112,8 @@ pub fn planar_centerline(
                 }
                 // The radii only for the cuts that are kept.
                 if last {
-                    let c = polygon_section(&polygon, t)?;
-                    Some((c.centroid, c.mean_radius, c.inscribed_radius))
+                    let (inscribed, mean) = radii_about(&polygon, centroid);
+                    Some((centroid, mean, inscribed))
                 } else {
                     Some((centroid, equivalent, equivalent))
                 }
@@ -170,10 +165,11 @@ fn polyline(inlet: DVec3, points: &[Option<DVec3>], outlet: DVec3) -> Vec<DVec3>
     line
 }
 
-/// Unit tangent at each inner point of `line` (excluding its two ends; `radii` has one entry
-/// per inner point), as the chord between the points one local radius behind and ahead: long enough to average out the
+/// Unit tangent and curvature vector at each inner point of `line` (excluding its two ends;
+/// `radii` has one entry per inner point), from the points one local radius behind and
+/// ahead: the chord between them and their second difference. Long enough to average out the
 /// scatter of neighbouring points, short enough to follow the bends.
-fn tangents(line: &[DVec3], radii: &[f64]) -> Vec<DVec3> {
+fn tangents(line: &[DVec3], radii: &[f64]) -> Vec<(DVec3, DVec3)> {
     let mut s = vec![0.0; line.len()];
     for i in 1..line.len() {
         s[i] = s[i - 1] + line[i].distance(line[i - 1]);
@@ -187,8 +183,10 @@ fn tangents(line: &[DVec3], radii: &[f64]) -> Vec<DVec3> {
     (1..line.len() - 1)
         .map(|i| {
             let h = radii[i - 1];
-            let d = at(s[i] + h) - at(s[i] - h);
-            d.try_normalize().unwrap_or(DVec3::Z)
+            let (ahead, behind) = (at(s[i] + h), at(s[i] - h));
+            let t = (ahead - behind).try_normalize().unwrap_or(DVec3::Z);
+            let bend = (ahead + behind - 2.0 * line[i]) / (h * h);
+            (t, bend - t * bend.dot(t))
         })
         .collect()
 }

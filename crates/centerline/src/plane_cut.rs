@@ -14,7 +14,7 @@ pub struct Plane {
 
 impl Plane {
     #[inline]
-    fn side(&self, p: DVec3) -> f64 {
+    pub(crate) fn side(&self, p: DVec3) -> f64 {
         (p - self.origin).dot(self.normal)
     }
 }
@@ -133,44 +133,6 @@ pub(crate) fn cut_polygon_edges(
     Some(points)
 }
 
-/// Moves each cut point from its edge (a chord of the true surface) onto a quadratic
-/// through the edge's ends that follows their vertex normals, then back into the plane.
-///
-/// On a coarse mesh the edges cut inside the curved wall by up to the chord's sagitta,
-/// L² / 8r, unevenly around the section; the curve through the vertex normals recovers most
-/// of that (a circle's chord becomes its arc to third order).
-pub(crate) fn curve_crossings(
-    mesh: &Mesh,
-    topology: &Topology,
-    plane: &Plane,
-    points: &mut [DVec3],
-    edges: &[[u32; 2]],
-) {
-    let pos = |v: u32| DVec3::from(mesh.positions[v as usize].map(f64::from));
-    let normal = |v: u32| {
-        let mut n = DVec3::ZERO;
-        for &h in topology.half_edges_from(VertexId(v)) {
-            let [a, b, c] = mesh.triangles[h.face().idx()].map(pos);
-            n += (b - a).cross(c - a);
-        }
-        n.try_normalize()
-    };
-    for (p, &[a, b]) in points.iter_mut().zip(edges) {
-        let (pa, pb) = (pos(a), pos(b));
-        let (Some(na), Some(nb)) = (normal(a), normal(b)) else { continue };
-        let Some(mid) = (na + nb).try_normalize() else { continue };
-        let (da, db) = (plane.side(pa), plane.side(pb));
-        let t = da / (da - db);
-        // At most a quarter of the chord: a circle's arc over a right angle rises 0.21 of
-        // its chord, and normals further apart than that are not a smooth wall.
-        let chord = pa.distance(pb);
-        let bulge =
-            (0.5 * t * (1.0 - t) * (pb - pa).dot(nb - na)).clamp(-0.25 * chord, 0.25 * chord);
-        let q = *p + mid * bulge;
-        *p = q - plane.normal * plane.side(q);
-    }
-}
-
 /// A half-edge crossing the plane near `seed`: the seed's own edges, or those met while
 /// stepping to the neighbour nearest the plane.
 fn first_crossing(
@@ -228,22 +190,24 @@ pub(crate) fn polygon_centroid(points: &[DVec3], normal: DVec3) -> Option<(DVec3
 /// Area, area centroid, perimeter, inscribed and mean radius of a closed planar polygon.
 pub(crate) fn polygon_section(points: &[DVec3], normal: DVec3) -> Option<CrossSection> {
     let (centroid, area, perimeter) = polygon_centroid(points, normal)?;
-    let (mut nearest_sq, mut length_moment) = (f64::INFINITY, 0.0);
+    let (inscribed_radius, mean_radius) = radii_about(points, centroid);
+    Some(CrossSection { centroid, area, perimeter, inscribed_radius, mean_radius })
+}
+
+/// The distance from `centroid` to the nearest edge of the closed polygon `points`, and the
+/// polygon's mean distance from it weighted by length.
+pub(crate) fn radii_about(points: &[DVec3], centroid: DVec3) -> (f64, f64) {
+    let (mut nearest_sq, mut length_moment, mut perimeter) = (f64::INFINITY, 0.0, 0.0);
     let mut dp = points[points.len() - 1].distance(centroid);
     for (i, &q) in points.iter().enumerate() {
         let p = points[(i + points.len() - 1) % points.len()];
         let dq = q.distance(centroid);
         nearest_sq = nearest_sq.min(segment_distance_sq(centroid, p, q));
         length_moment += p.distance(q) * 0.5 * (dp + dq);
+        perimeter += p.distance(q);
         dp = dq;
     }
-    Some(CrossSection {
-        centroid,
-        area,
-        perimeter,
-        inscribed_radius: nearest_sq.sqrt(),
-        mean_radius: length_moment / perimeter,
-    })
+    (nearest_sq.sqrt(), length_moment / perimeter)
 }
 
 fn segment_distance_sq(p: DVec3, a: DVec3, b: DVec3) -> f64 {

@@ -5,36 +5,52 @@ use lumen_centerline::{extract, Centerline, CenterlineError, Options};
 use lumen_mesh::Mesh;
 use lumen_synth::{centerline_error, circle_fit_xy, irregular_helix, pitch_fit, HelixParams, Tube};
 
-fn helix(triangles: usize, seed: u64) -> (HelixParams, Tube) {
-    let params = HelixParams { a: 25.0, b: 12.0, radius: 5.0, turns: 2.0, triangles, seed };
-    let tube = irregular_helix(&params).unwrap();
-    (params, tube)
-}
-
 fn default_centerline(mesh: &Mesh) -> Centerline {
     extract(mesh, &Options::default()).unwrap()
 }
 
-/// The accuracy issue's limits for 5k to 50k triangles, at 20k.
-#[test]
-fn irregular_helix_is_centred() {
-    let (params, tube) = helix(20_000, 1);
+fn helix(radius: f64, triangles: usize, seed: u64) -> (HelixParams, Tube) {
+    let params = HelixParams { a: 25.0, b: 12.0, radius, turns: 2.0, triangles, seed };
+    let tube = irregular_helix(&params).unwrap();
+    (params, tube)
+}
+
+/// Checks the accuracy issue's limits: core mean, p95 and max in units of r, overall max 15%,
+/// coverage 98%, and the fitted a and b within 0.1%.
+fn assert_centred(radius: f64, triangles: usize, seed: u64, [mean, p95, max]: [f64; 3]) {
+    let (params, tube) = helix(radius, triangles, seed);
     let cl = default_centerline(&tube.mesh);
     let err = centerline_error(&cl.points, &tube.truth, 2.0 * params.radius);
-    assert!(err.core.mean <= 0.0075, "core mean {} r", err.core.mean);
-    assert!(err.core.p95 <= 0.015, "core p95 {} r", err.core.p95);
-    assert!(err.core.max <= 0.02, "core max {} r", err.core.max);
-    assert!(err.all.max <= 0.15, "max {} r", err.all.max);
-    assert!(err.coverage >= 0.98, "coverage {}", err.coverage);
+    let case = format!("r = {radius}, {} triangles", tube.mesh.face_count());
+    assert!(err.core.mean <= mean, "{case}: core mean {} r", err.core.mean);
+    assert!(err.core.p95 <= p95, "{case}: core p95 {} r", err.core.p95);
+    assert!(err.core.max <= max, "{case}: core max {} r", err.core.max);
+    assert!(err.all.max <= 0.15, "{case}: max {} r", err.all.max);
+    assert!(err.coverage >= 0.98, "{case}: coverage {}", err.coverage);
     let circle = circle_fit_xy(&cl.points);
     let pitch = pitch_fit(&cl.points, circle.center);
-    assert!((circle.radius / 25.0 - 1.0).abs() <= 0.001, "a_hat {}", circle.radius);
-    assert!((pitch.b / 12.0 - 1.0).abs() <= 0.001, "b_hat {}", pitch.b);
+    assert!((circle.radius / 25.0 - 1.0).abs() <= 0.001, "{case}: a_hat {}", circle.radius);
+    assert!((pitch.b / 12.0 - 1.0).abs() <= 0.001, "{case}: b_hat {}", pitch.b);
+}
+
+/// The limits for 5k to 50k triangles at the coarse end, where a tube of radius 3 is barely
+/// more than a grid cell across.
+#[test]
+fn coarse_irregular_helices_are_centred() {
+    for (radius, seed) in [(3.0, 1), (3.0, 2), (5.0, 1), (8.0, 1)] {
+        assert_centred(radius, 5_000, seed, [0.0075, 0.015, 0.02]);
+    }
+}
+
+/// The limits from 50k triangles up.
+#[test]
+fn fine_irregular_helix_is_centred() {
+    assert_centred(5.0, 50_000, 1, [0.001, 0.002, 0.005]);
 }
 
 #[test]
 fn radii_tangents_and_arc_length_describe_the_tube() {
-    let (params, tube) = helix(20_000, 2);
+    let (params, tube) = helix(5.0, 20_000, 2);
     let cl = default_centerline(&tube.mesh);
     let n = cl.len();
     // Inner points: the nearest wall and the mean section radius are the tube's radius (the
@@ -71,7 +87,7 @@ fn radii_tangents_and_arc_length_describe_the_tube() {
 
 #[test]
 fn resampling_gives_uniform_steps_along_the_same_curve() {
-    let (_, tube) = helix(20_000, 3);
+    let (_, tube) = helix(5.0, 20_000, 3);
     let cl = default_centerline(&tube.mesh);
     let step = 0.5;
     let r = cl.resampled(step).unwrap();
@@ -94,7 +110,7 @@ fn resampling_gives_uniform_steps_along_the_same_curve() {
 /// faces and shuffling vertices and faces leaves it where it was.
 #[test]
 fn centerline_is_invariant_under_similarity_and_renumbering() {
-    let (params, tube) = helix(20_000, 4);
+    let (params, tube) = helix(5.0, 20_000, 4);
     let base = default_centerline(&tube.mesh);
     let scale = 1e-3; // millimetres to metres
     let (c, s) = (0.6f64.cos(), 0.6f64.sin());
@@ -148,7 +164,7 @@ fn centerline_is_invariant_under_similarity_and_renumbering() {
 /// Vertex noise of 10% of the mean edge length keeps the mean error within 2% of r.
 #[test]
 fn noisy_vertices_keep_it_centred() {
-    let (params, tube) = helix(20_000, 5);
+    let (params, tube) = helix(5.0, 20_000, 5);
     let mesh = &tube.mesh;
     let mut edge = 0.0;
     for t in &mesh.triangles {

@@ -42,12 +42,12 @@ pub(crate) fn irregular_tube<C: TubeCurve>(
     let mut attempt = 0;
     loop {
         // Coarser than this, the tube is too few voxels across to be a tube.
-        if h > spec.band.r_min / 0.9 {
+        if h > spec.band.r_min / 0.8 {
             return Err(SynthError::InvalidParameter {
                 name: "triangles",
                 value: target,
                 reason:
-                    "too few to resolve the tube (the grid spacing must be at most radius / 0.9)",
+                    "too few to resolve the tube (the grid spacing must be at most radius / 0.8)",
             });
         }
         let grid = Grid::random(h, spec.seed);

@@ -1,0 +1,129 @@
+//! The smooth wall through a cut's points: where a coarse mesh's chords do not reach.
+
+use glam::DVec3;
+use lumen_mesh::Mesh;
+
+use crate::plane_cut::Plane;
+
+/// The section through a cut's `points` (each on the mesh edge `edges[i]`) as the tube's
+/// smooth wall bounds it, seen in polar coordinates about `centre`, a point of the plane near
+/// the axis.
+///
+/// A cut point lies on an edge, a chord of the wall, and so inside it; the chord's two
+/// vertices lie on the wall. So each point's distance from the axis is interpolated between
+/// its vertices' distances, and between points the distance is taken as linear in the
+/// angle, which a circle about `centre` is and the polygon's own chords again are not.
+/// `bend` is the axis's curvature vector: a vertex a distance s off the plane is measured
+/// from the axis point s²/2 · `bend` aside, without which the outer wall's vertices would
+/// all seem further out on a bend. On the coarsest lumen-synth helices this takes the
+/// error from 0.8% to 0.05% of the radius.
+///
+/// Returns the area centroid and area, and moves `points` onto the wall; `None` (and
+/// `points` left as they are) when the section is not star-shaped about `centre` or has no
+/// area.
+pub(crate) fn wall_section(
+    mesh: &Mesh,
+    plane: &Plane,
+    centre: DVec3,
+    bend: DVec3,
+    points: &mut [DVec3],
+    edges: &[[u32; 2]],
+) -> Option<(DVec3, f64)> {
+    let n = plane.normal;
+    let pos = |v: u32| DVec3::from(mesh.positions[v as usize].map(f64::from));
+    let axis_distance = |p: DVec3| {
+        let d = p - centre;
+        let s = d.dot(n);
+        (d - n * s - bend * (0.5 * s * s)).length()
+    };
+    // Each point as its unit direction from `centre` in the plane and its wall distance.
+    let polar: Vec<(DVec3, f64)> = points
+        .iter()
+        .zip(edges)
+        .map(|(&p, &[a, b])| {
+            let (pa, pb) = (pos(a), pos(b));
+            let (da, db) = (plane.side(pa), plane.side(pb));
+            let t = da / (da - db);
+            let rho = (1.0 - t) * axis_distance(pa) + t * axis_distance(pb);
+            ((p - centre).normalize_or_zero(), rho)
+        })
+        .collect();
+    if polar.len() < 3 {
+        return None;
+    }
+    // Where the plane grazes a face the cut can zigzag, stepping back by a little: those
+    // points are left out, and stay on their chords.
+    let (area, moment) = match integrate(&polar, n) {
+        Some(integral) => {
+            for (p, &(u, rho)) in points.iter_mut().zip(&polar) {
+                *p = centre + u * rho;
+            }
+            integral
+        }
+        None => {
+            let kept = monotone(&polar, n)?;
+            let subset: Vec<(DVec3, f64)> = kept.iter().map(|&i| polar[i]).collect();
+            let integral = integrate(&subset, n)?;
+            for &i in &kept {
+                points[i] = centre + polar[i].0 * polar[i].1;
+            }
+            integral
+        }
+    };
+    Some((centre + moment / area, area.abs()))
+}
+
+/// Area and moment about the centre of the curve through `polar` (unit direction, distance)
+/// with the distance linear in the angle: A = ½∫ρ² dθ and moment = ⅓∫ρ³ u(θ) dθ, by
+/// Simpson's rule on each step from one point's direction to the next (its middle direction
+/// the bisector of its ends'). `None` unless the steps turn once around, always the same way.
+fn integrate(polar: &[(DVec3, f64)], n: DVec3) -> Option<(f64, DVec3)> {
+    use std::f64::consts::TAU;
+    let (mut area, mut moment, mut total, mut turns) = (0.0, DVec3::ZERO, 0.0, [false; 2]);
+    for (i, &(u0, r0)) in polar.iter().enumerate() {
+        let (u1, r1) = polar[(i + 1) % polar.len()];
+        let d = angle(u0.cross(u1).dot(n), u0.dot(u1));
+        total += d;
+        turns[(d > 0.0) as usize] = true;
+        let (um, rm) = ((u0 + u1).normalize_or_zero(), 0.5 * (r0 + r1));
+        let k = d / 6.0;
+        area += k * 0.5 * (r0 * r0 + 4.0 * rm * rm + r1 * r1);
+        moment += (u0 * r0.powi(3) + um * (4.0 * rm.powi(3)) + u1 * r1.powi(3)) * (k / 3.0);
+    }
+    let once_around = turns[0] != turns[1] && (total.abs() - TAU).abs() <= 1e-6;
+    let sum_sq: f64 = polar.iter().map(|&(_, r)| r * r).sum();
+    (once_around && area.abs() > f64::EPSILON * sum_sq).then_some((area, moment))
+}
+
+/// The indices of the points that keep turning the way the whole cut turns, skipping those
+/// that step back; `None` if fewer than three are left.
+fn monotone(polar: &[(DVec3, f64)], n: DVec3) -> Option<Vec<usize>> {
+    let step = |a: usize, b: usize| {
+        let (u0, u1) = (polar[a].0, polar[b].0);
+        angle(u0.cross(u1).dot(n), u0.dot(u1))
+    };
+    let way = (0..polar.len()).map(|i| step(i, (i + 1) % polar.len())).sum::<f64>().signum();
+    let mut kept = vec![0];
+    for i in 1..polar.len() {
+        if step(*kept.last().expect("not empty"), i) * way > 0.0 {
+            kept.push(i);
+        }
+    }
+    while kept.len() > 1 && step(*kept.last().expect("not empty"), 0) * way <= 0.0 {
+        kept.pop();
+    }
+    (kept.len() >= 3).then_some(kept)
+}
+
+/// The angle with sine `sin` and cosine `cos` (of a unit pair): a series for the small steps
+/// between neighbouring cut points, which are nearly all of them, and `atan2` otherwise.
+#[inline]
+fn angle(sin: f64, cos: f64) -> f64 {
+    if cos > 0.995 {
+        // asin to seventh order: the remainder is under 1e-9 of the angle here.
+        let s2 = sin * sin;
+        sin * (1.0 + s2 * (1.0 / 6.0 + s2 * (3.0 / 40.0 + s2 * (5.0 / 112.0))))
+    } else {
+        sin.atan2(cos)
+    }
+}
