@@ -74,7 +74,7 @@ pub fn planar_centerline(
             [inlet.1].into_iter().chain(kept_radii.iter().copied()).chain([outlet.1]).collect();
         // Tangents from the points smoothed over a radius either way: each point's cut
         // scatters it by a little, and a chord's direction magnifies that.
-        let line = smooth(&line, &line_radii, TANGENT_SMOOTHING);
+        let line = smooth(&line, &line_radii, TANGENT_SMOOTHING, false);
         let tangents = tangents(&line, &kept_radii);
         // The cuts of one pass are independent; each is a chain of dependent loads around
         // its loop, so two threads nearly halve the pass.
@@ -145,8 +145,9 @@ pub fn planar_centerline(
     out_radii.push(outlet.1);
     out_inscribed.push(outlet.2);
     // The points themselves smoothed over two radii either way: on folds and on coarse
-    // meshes the cuts' errors alternate from station to station and average out.
-    let out_points = smooth(&out_points, &out_radii, POINT_SMOOTHING);
+    // meshes the cuts' errors alternate from station to station and average out, and on a
+    // fold's flank a cut shifts with any tilt, so the flanks count for less.
+    let out_points = smooth(&out_points, &out_radii, POINT_SMOOTHING, true);
     // On a real tube every point is a radius inside the walls; on a pathological mesh (a
     // spike, an end folded over itself) smoothing could overshoot, and no point may leave
     // the mesh's bounding box.

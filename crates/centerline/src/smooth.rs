@@ -4,18 +4,31 @@ use glam::DVec3;
 
 /// Each inner point replaced by the value at its arc length of a weighted least-squares
 /// quadratic through the inner points within `width` local radii of it (weights
-/// 1 - (σ / h)²). The two end points, the boundary loops' centroids, stay as they are.
+/// 1 - (σ / h)², and with `by_slope` less where the radius changes fast along the line). The two end points, the boundary loops' centroids, stay as they are.
 ///
 /// A quadratic follows a bend to second order, so on a smooth curve this removes scatter
 /// without pulling the points inwards, as a moving average would; where the window would
 /// span more than `MAX_TURN` of bend it is narrowed, since there the quadratic itself starts
 /// to cut the corner.
-pub(crate) fn smooth(line: &[DVec3], radii: &[f64], width: f64) -> Vec<DVec3> {
+pub(crate) fn smooth(line: &[DVec3], radii: &[f64], width: f64, by_slope: bool) -> Vec<DVec3> {
     let n = line.len();
     let mut s = vec![0.0; n];
     for i in 1..n {
         s[i] = s[i - 1] + line[i].distance(line[i - 1]);
     }
+    // A cut through a wall that slopes along the axis (a fold's flank) shifts sideways by
+    // about its tilt times the slope, so such points can count for less. (Not for the
+    // tangents: there the few points left on a real colon's irregular folds tilt the cuts.)
+    let slope_weight: Vec<f64> = (0..n)
+        .map(|j| {
+            if !by_slope || j == 0 || j + 1 == n {
+                return 1.0;
+            }
+            let slope =
+                (radii[j + 1] - radii[j - 1]) / (s[j + 1] - s[j - 1]).max(f64::MIN_POSITIVE);
+            1.0 / (1.0 + (slope / SLOPE_SCALE).powi(2))
+        })
+        .collect();
     let fit = |i: usize, h: f64| -> Option<[DVec3; 3]> {
         let (mut m, mut rhs, mut count) = ([[0.0f64; 3]; 3], [DVec3::ZERO; 3], 0);
         for j in 1..n - 1 {
@@ -24,7 +37,7 @@ pub(crate) fn smooth(line: &[DVec3], radii: &[f64], width: f64) -> Vec<DVec3> {
                 continue;
             }
             count += 1;
-            let w = 1.0 - sigma * sigma;
+            let w = (1.0 - sigma * sigma) * slope_weight[j];
             let basis = [1.0, sigma, sigma * sigma];
             for r in 0..3 {
                 for c in 0..3 {
@@ -71,6 +84,9 @@ pub(crate) fn smooth(line: &[DVec3], radii: &[f64], width: f64) -> Vec<DVec3> {
         .collect()
 }
 
+/// Wall slope (radius change per unit length) at which a point's weight is halved: chosen on
+/// the lumen-synth colon, whose folds slope by up to 1.2.
+const SLOPE_SCALE: f64 = 0.3;
 /// Largest angle (radians) of bend a smoothing window may span.
 const MAX_TURN: f64 = 0.4;
 /// Largest move of a point by smoothing, in local radii.
@@ -92,7 +108,7 @@ mod tests {
             (0..41).map(|i| DVec3::new(i as f64 * 0.25, 0.002 * (i as f64).powi(2), 0.0)).collect();
         let radii = vec![1.0; truth.len()];
         // Exact on a quadratic (arc length is close to x here; the check allows for that).
-        let same = smooth(&truth, &radii, 2.0);
+        let same = smooth(&truth, &radii, 2.0, false);
         for (a, b) in truth.iter().zip(&same) {
             assert!(a.distance(*b) < 5e-3, "{a} -> {b}");
         }
@@ -101,7 +117,7 @@ mod tests {
             .enumerate()
             .map(|(i, p)| *p + DVec3::Z * if i % 2 == 0 { 0.05 } else { -0.05 })
             .collect();
-        let smoothed = smooth(&noisy, &radii, 2.0);
+        let smoothed = smooth(&noisy, &radii, 2.0, false);
         assert_eq!(smoothed[0], noisy[0]);
         assert_eq!(smoothed[40], noisy[40]);
         for (i, p) in smoothed.iter().enumerate().take(33).skip(8) {

@@ -3,7 +3,10 @@
 use glam::DVec3;
 use lumen_centerline::{extract, Centerline, CenterlineError, Options};
 use lumen_mesh::Mesh;
-use lumen_synth::{centerline_error, circle_fit_xy, irregular_helix, pitch_fit, HelixParams, Tube};
+use lumen_synth::{
+    centerline_error, circle_fit_xy, colon, irregular_helix, pitch_fit, ColonParams, HelixParams,
+    Tube,
+};
 
 fn default_centerline(mesh: &Mesh) -> Centerline {
     extract(mesh, &Options::default()).unwrap()
@@ -203,4 +206,18 @@ fn gcd(a: u64, b: u64) -> u64 {
     } else {
         gcd(b, a % b)
     }
+}
+
+/// The accuracy issue's limits on the colon-like tube at 100k triangles: folds a quarter of
+/// the radius deep every 1.3 radii, bends tighter than two diameters.
+#[test]
+fn colon_like_tube_is_centred() {
+    let params = ColonParams { triangles: 100_000, seed: 1, ..ColonParams::default() };
+    let tube = colon(&params).unwrap();
+    let cl = default_centerline(&tube.mesh);
+    let err = centerline_error(&cl.points, &tube.truth, 2.0 * params.radius);
+    assert!(err.all.mean <= 0.01, "mean {} r", err.all.mean);
+    assert!(err.all.p95 <= 0.03, "p95 {} r", err.all.p95);
+    assert!(err.core.max <= 0.05, "core max {} r", err.core.max);
+    assert!(err.coverage >= 0.98, "coverage {}", err.coverage);
 }
