@@ -36,8 +36,9 @@ pub struct Centerline {
     /// Point positions.
     pub points: Vec<[f64; 3]>,
     /// Radius at each point. `planar`: the distance from the point to the nearest point of
-    /// its cross-section (the maximum inscribed sphere's radius measured in the section's
-    /// plane; the sphere in 3D can only be smaller). `paper`: the mean distance of the
+    /// the surface, the maximum inscribed sphere's radius (VMTK's
+    /// MaximumInscribedSphereRadius, which measures to the nearest vertex: on a coarse mesh
+    /// the flat faces come nearer than their vertices). `paper`: the mean distance of the
     /// section's vertices to the centroid, as the paper defines it.
     pub radii: Vec<f64>,
     /// Mean radius of each point's section: the mean distance of the section's boundary

@@ -46,6 +46,7 @@ mod clustering;
 mod error;
 mod external;
 mod extract;
+mod inscribed;
 mod planar;
 mod plane_cut;
 mod sections;

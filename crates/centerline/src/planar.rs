@@ -4,6 +4,7 @@ use glam::DVec3;
 use lumen_mesh::{Mesh, Topology, VertexId};
 use rayon::prelude::*;
 
+use crate::inscribed::{wall_distance, FaceSet};
 use crate::plane_cut::{cut_polygon_edges, polygon_centroid, polygon_section, radii_about, Plane};
 use crate::smooth::smooth;
 use crate::wall::wall_section;
@@ -64,7 +65,9 @@ pub fn planar_centerline(
     }
     let mut points: Vec<Option<DVec3>> = stations.iter().map(|&k| Some(rings[k].0)).collect();
     let mut radii: Vec<f64> = stations.iter().map(|&k| rings[k].1).collect();
-    let mut inscribed: Vec<f64> = radii.clone();
+    // The vertex of each station's last cut nearest its centroid: where the search for its
+    // wall distance starts.
+    let mut wall_vertices: Vec<Option<VertexId>> = vec![None; stations.len()];
     for pass in 0..PASSES {
         let last = pass + 1 == PASSES;
         let kept: Vec<usize> = (0..points.len()).filter(|&i| points[i].is_some()).collect();
@@ -78,7 +81,7 @@ pub fn planar_centerline(
         let tangents = tangents(&line, &kept_radii);
         // The cuts of one pass are independent; each is a chain of dependent loads around
         // its loop, so two threads nearly halve the pass.
-        let cuts: Vec<Option<(DVec3, f64, f64)>> = kept
+        let cuts: Vec<Option<(DVec3, f64, Option<VertexId>)>> = kept
             .par_iter()
             .zip(&tangents)
             .map(|(&i, &(t, bend))| {
@@ -112,19 +115,23 @@ pub fn planar_centerline(
                 }
                 // The radii only for the cuts that are kept.
                 if last {
-                    let (inscribed, mean) = radii_about(&polygon, centroid);
-                    Some((centroid, mean, inscribed))
+                    let (_, mean) = radii_about(&polygon, centroid);
+                    let nearest = edges.iter().flatten().copied().min_by(|&a, &b| {
+                        let d = |v: u32| pos(VertexId(v)).distance_squared(centroid);
+                        d(a).total_cmp(&d(b))
+                    });
+                    Some((centroid, mean, nearest.map(VertexId)))
                 } else {
-                    Some((centroid, equivalent, equivalent))
+                    Some((centroid, equivalent, None))
                 }
             })
             .collect();
         for (&i, cut) in kept.iter().zip(cuts) {
             match cut {
-                Some((centroid, mean, nearest)) => {
+                Some((centroid, mean, vertices)) => {
                     points[i] = Some(centroid);
                     radii[i] = mean;
-                    inscribed[i] = nearest;
+                    wall_vertices[i] = vertices;
                 }
                 None => points[i] = None,
             }
@@ -132,18 +139,18 @@ pub fn planar_centerline(
     }
 
     let mut out_points = vec![inlet.0];
-    let mut out_inscribed = vec![inlet.2];
     let mut out_radii = vec![inlet.1];
-    for ((p, r), q) in points.iter().zip(&radii).zip(&inscribed) {
+    let mut out_walls: Vec<&[VertexId]> = vec![&ends.inlet];
+    for ((p, r), w) in points.iter().zip(&radii).zip(&wall_vertices) {
         if let Some(p) = p {
             out_points.push(*p);
             out_radii.push(*r);
-            out_inscribed.push(*q);
+            out_walls.push(w.as_slice());
         }
     }
     out_points.push(outlet.0);
     out_radii.push(outlet.1);
-    out_inscribed.push(outlet.2);
+    out_walls.push(&ends.outlet);
     // The points themselves smoothed over two radii either way: on folds and on coarse
     // meshes the cuts' errors alternate from station to station and average out, and on a
     // fold's flank a cut shifts with any tilt, so the flanks count for less.
@@ -154,8 +161,17 @@ pub fn planar_centerline(
     let (lo, hi) = mesh.bounding_box().map_or((DVec3::ZERO, DVec3::ZERO), |(lo, hi)| {
         (DVec3::from(lo.map(f64::from)), DVec3::from(hi.map(f64::from)))
     });
-    let points = out_points.iter().map(|p| p.clamp(lo, hi).to_array()).collect();
-    Centerline::with_section_radii(points, out_inscribed, out_radii, Method::Planar)
+    let out_points: Vec<DVec3> = out_points.iter().map(|p| p.clamp(lo, hi)).collect();
+    let inscribed = out_points
+        .par_iter()
+        .zip(&out_walls)
+        .map_init(
+            || FaceSet::new(mesh.face_count()),
+            |seen, (&p, w)| wall_distance(mesh, topology, p, w.iter().copied(), seen),
+        )
+        .collect();
+    let points = out_points.iter().map(|p| p.to_array()).collect();
+    Centerline::with_section_radii(points, inscribed, out_radii, Method::Planar)
 }
 
 /// Inlet point, the kept stations, outlet point.
@@ -192,9 +208,8 @@ fn tangents(line: &[DVec3], radii: &[f64]) -> Vec<(DVec3, DVec3)> {
         .collect()
 }
 
-/// Centroid, mean radius and inscribed radius of a boundary loop, as a polygon in its mean
-/// plane.
-fn loop_section(mesh: &Mesh, lp: &[VertexId]) -> (DVec3, f64, f64) {
+/// Centroid and mean radius of a boundary loop, as a polygon in its mean plane.
+fn loop_section(mesh: &Mesh, lp: &[VertexId]) -> (DVec3, f64) {
     let pts: Vec<DVec3> =
         lp.iter().map(|&v| DVec3::from(mesh.position(v).map(f64::from))).collect();
     let mean = pts.iter().copied().sum::<DVec3>() / pts.len() as f64;
@@ -204,10 +219,7 @@ fn loop_section(mesh: &Mesh, lp: &[VertexId]) -> (DVec3, f64, f64) {
         .sum::<DVec3>()
         .try_normalize();
     match normal.and_then(|n| polygon_section(&pts, n)) {
-        Some(c) => (c.centroid, c.mean_radius, c.inscribed_radius),
-        None => {
-            let radius = pts.iter().map(|p| p.distance(mean)).sum::<f64>() / pts.len() as f64;
-            (mean, radius, radius)
-        }
+        Some(c) => (c.centroid, c.mean_radius),
+        None => (mean, pts.iter().map(|p| p.distance(mean)).sum::<f64>() / pts.len() as f64),
     }
 }
