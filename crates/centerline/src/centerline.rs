@@ -35,10 +35,9 @@ impl fmt::Display for Method {
 pub struct Centerline {
     /// Point positions.
     pub points: Vec<[f64; 3]>,
-    /// Radius at each point. `planar`: the distance from the point to the nearest point of
-    /// the surface, the maximum inscribed sphere's radius (VMTK's
-    /// MaximumInscribedSphereRadius, which measures to the nearest vertex: on a coarse mesh
-    /// the flat faces come nearer than their vertices). `paper`: the mean distance of the
+    /// Radius at each point. `planar`: the maximum inscribed sphere's radius, the distance
+    /// from the point to the nearest surface vertex (as VMTK's MaximumInscribedSphereRadius;
+    /// on a coarse mesh the flat faces between the vertices come a few percent nearer). `paper`: the mean distance of the
     /// section's vertices to the centroid, as the paper defines it.
     pub radii: Vec<f64>,
     /// Mean radius of each point's section: the mean distance of the section's boundary

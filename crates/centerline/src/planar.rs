@@ -4,7 +4,7 @@ use glam::DVec3;
 use lumen_mesh::{Mesh, Topology, VertexId};
 use rayon::prelude::*;
 
-use crate::inscribed::{wall_distance, FaceSet};
+use crate::inscribed::wall_distance;
 use crate::plane_cut::{cut_polygon_edges, polygon_centroid, polygon_section, radii_about, Plane};
 use crate::smooth::smooth;
 use crate::wall::wall_section;
@@ -165,10 +165,7 @@ pub fn planar_centerline(
     let inscribed = out_points
         .par_iter()
         .zip(&out_walls)
-        .map_init(
-            || FaceSet::new(mesh.face_count()),
-            |seen, (&p, w)| wall_distance(mesh, topology, p, w.iter().copied(), seen),
-        )
+        .map(|(&p, w)| wall_distance(mesh, topology, p, w.iter().copied()))
         .collect();
     let points = out_points.iter().map(|p| p.to_array()).collect();
     Centerline::with_section_radii(points, inscribed, out_radii, Method::Planar)

@@ -62,17 +62,17 @@ fn radii_tangents_and_arc_length_describe_the_tube() {
         assert!((cl.radii[i] / params.radius - 1.0).abs() < 0.08, "radius {}", cl.radii[i]);
         let q = cl.section_radii[i];
         assert!((q / params.radius - 1.0).abs() < 0.01, "section radius {q}");
-        assert!(cl.radii[i] <= q + 1e-9, "inscribed {} > mean {q}", cl.radii[i]);
+        // The nearest vertex is no further than the mean wall (to within the wall's facets).
+        assert!(cl.radii[i] <= 1.01 * q, "inscribed {} > mean {q}", cl.radii[i]);
     }
-    // Every radius, the ends' too, against the nearest of all the faces: never nearer (it is
-    // a distance to a face), and at most 0.5% further (the search is a descent).
-    let pos = |v: u32| v3(tube.mesh.positions[v as usize]);
+    // Every radius, the ends' too, against the nearest of all the vertices: never nearer (it
+    // is a distance to a vertex), and at most 0.5% further (the search is a descent).
     for (i, p) in cl.points.iter().enumerate() {
         let nearest = tube
             .mesh
-            .triangles
+            .positions
             .iter()
-            .map(|t| point_triangle_distance(v(*p), t.map(pos)))
+            .map(|&q| v3(q).distance(v(*p)))
             .fold(f64::INFINITY, f64::min);
         let r = cl.radii[i];
         assert!(r >= nearest - 1e-9 && r <= 1.005 * nearest, "point {i}: {r} vs nearest {nearest}");
@@ -215,26 +215,6 @@ fn v(p: [f64; 3]) -> DVec3 {
 
 fn v3(p: [f32; 3]) -> DVec3 {
     DVec3::from(p.map(f64::from))
-}
-
-/// Reference distance to a triangle: to the foot of the perpendicular where it falls inside,
-/// else to the nearest of the three edges.
-fn point_triangle_distance(p: DVec3, [a, b, c]: [DVec3; 3]) -> f64 {
-    let normal = (b - a).cross(c - a);
-    if let Some(unit) = normal.try_normalize() {
-        let foot = p - unit * (p - a).dot(unit);
-        let edges = [(a, b), (b, c), (c, a)];
-        if edges.iter().all(|&(u, w)| (w - u).cross(foot - u).dot(normal) >= 0.0) {
-            return foot.distance(p);
-        }
-    }
-    [(a, b), (b, c), (c, a)]
-        .map(|(u, w)| {
-            let t = ((p - u).dot(w - u) / (w - u).length_squared().max(1e-300)).clamp(0.0, 1.0);
-            p.distance(u + (w - u) * t)
-        })
-        .into_iter()
-        .fold(f64::INFINITY, f64::min)
 }
 
 fn gcd(a: u64, b: u64) -> u64 {
