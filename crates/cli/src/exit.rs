@@ -1,4 +1,5 @@
-//! Exit codes: 0 done, 2 bad input or usage, 1 internal error.
+//! Exit codes: 0 done, 2 bad input or usage, 1 internal error (and `lumen check`: 3 when it
+//! found problems).
 
 use std::process::ExitCode;
 

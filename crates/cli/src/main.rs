@@ -22,6 +22,9 @@ enum Command {
     Extract(cmd::extract::Args),
     /// Describe a mesh: counts, boundary loops, components, non-manifold edges, bounding box.
     Info(cmd::info::Args),
+    /// List what is wrong with a mesh: non-manifold, degenerate, duplicated and flipped
+    /// elements, isolated vertices, components, handles. Exit code 3 if anything is.
+    Check(cmd::check::Args),
     /// Write a synthetic tube with a known centerline.
     Synth(cmd::synth::Args),
     /// Reproduce the paper's helix validation: fitted a and b, and the density sweep.
@@ -42,6 +45,11 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Extract(args) => cmd::extract::run(args),
         Command::Info(args) => cmd::info::run(args),
+        Command::Check(args) => match cmd::check::run(args) {
+            Ok(true) => Ok(()),
+            Ok(false) => return ExitCode::from(3),
+            Err(e) => Err(e),
+        },
         Command::Synth(args) => cmd::synth::run(args),
         Command::Validate(args) => cmd::validate::run(args),
         Command::Bench(args) => cmd::bench::run(args),

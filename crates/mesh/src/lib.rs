@@ -28,14 +28,18 @@
 
 mod components;
 mod csr;
+mod diagnosis;
 mod error;
 mod ids;
 mod mesh;
+mod repair;
 mod topology;
 
 pub use components::Components;
 pub use csr::Csr;
+pub use diagnosis::{ComponentSummary, Diagnosis};
 pub use error::MeshError;
 pub use ids::{FaceId, HalfEdgeId, VertexId};
 pub use mesh::{first_where, Mesh};
+pub use repair::{repair, RepairOptions, RepairReport};
 pub use topology::Topology;

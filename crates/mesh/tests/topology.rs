@@ -54,15 +54,18 @@ fn reference(mesh: &Mesh) -> Reference {
             continue;
         }
         let mut lp = Vec::new();
-        let mut h = start;
+        let (mut h, mut from, mut to) = (start, origin(start), target(start));
         loop {
             used[h as usize] = true;
-            lp.push(origin(h));
-            let b = target(h);
-            let next = (0..tri.len() as u32 * 3)
-                .find(|&g| origin(g) == b && edge_faces[g as usize] == 1 && !used[g as usize]);
-            match next {
-                Some(g) => h = g,
+            lp.push(from);
+            let free = |g: u32| edge_faces[g as usize] == 1 && !used[g as usize];
+            let all = 0..tri.len() as u32 * 3;
+            // Along a boundary edge leaving `to`, else against one arriving there.
+            let next = all.clone().find(|&g| origin(g) == to && free(g)).map(|g| (g, target(g)));
+            match next.or_else(|| {
+                all.clone().find(|&g| target(g) == to && free(g)).map(|g| (g, origin(g)))
+            }) {
+                Some((g, far)) => (h, from, to) = (g, to, far),
                 None => break,
             }
         }

@@ -6,7 +6,7 @@ use std::time::Instant;
 use anyhow::{Context, Result};
 use lumen_centerline::{extract_with_topology, CenterlineError, Method, Options};
 use lumen_io::{read_mesh, write_centerline, InputCounts};
-use lumen_mesh::Topology;
+use lumen_mesh::{repair, RepairOptions, RepairReport, Topology};
 
 use crate::exit::BadInput;
 use crate::progress::Progress;
@@ -33,6 +33,15 @@ pub struct Args {
     /// Swap inlet and outlet (by default the inlet is the larger boundary loop).
     #[arg(long)]
     reverse: bool,
+    /// Repair what is safe to repair first: weld vertices (see --weld-tolerance), drop
+    /// degenerate, zero-area and duplicated faces and components under 1% of the largest
+    /// one's faces; what changed is printed on stderr.
+    #[arg(long)]
+    repair: bool,
+    /// With --repair, weld vertices closer than D (in the mesh's units) [default: 0, exact
+    /// duplicates only].
+    #[arg(long, value_name = "D", requires = "repair")]
+    weld_tolerance: Option<f32>,
     /// Print nothing on success.
     #[arg(short, long)]
     quiet: bool,
@@ -54,7 +63,23 @@ pub fn run(args: Args) -> Result<()> {
     }
     let start = Instant::now();
     let progress = Progress::start(format!("reading {}", args.mesh.display()), args.quiet);
-    let mesh = read_mesh(&args.mesh).with_context(|| format!("reading {}", args.mesh.display()))?;
+    let mut mesh =
+        read_mesh(&args.mesh).with_context(|| format!("reading {}", args.mesh.display()))?;
+    if args.repair {
+        let tolerance = args.weld_tolerance.unwrap_or(0.0);
+        if !(tolerance.is_finite() && tolerance >= 0.0) {
+            return Err(
+                BadInput(format!("--weld-tolerance {tolerance}: must be a distance")).into()
+            );
+        }
+        let options = RepairOptions { weld_tolerance: tolerance, ..RepairOptions::default() };
+        let (repaired, report) = repair(&mesh, &options)
+            .with_context(|| format!("repairing {}", args.mesh.display()))?;
+        if !args.quiet {
+            eprintln!("{}", describe(&report));
+        }
+        mesh = repaired;
+    }
     progress.stage(format!("extracting the centerline of {} triangles", mesh.face_count()));
     let options = Options { method: args.method, reverse: args.reverse };
     let topology = Topology::build(&mesh)
@@ -85,6 +110,26 @@ pub fn run(args: Args) -> Result<()> {
     // at a time would only cost time the kernel spends again when it reclaims the process.
     std::mem::forget((mesh, topology));
     Ok(())
+}
+
+/// What a repair changed, in one line.
+fn describe(r: &RepairReport) -> String {
+    if r.is_empty() {
+        return "repair: nothing to change".into();
+    }
+    let parts: Vec<String> = [
+        (r.welded_vertices, "vertices welded"),
+        (r.degenerate_faces, "degenerate or zero-area faces dropped"),
+        (r.duplicate_faces, "duplicated faces dropped"),
+        (r.tiny_components, "tiny components dropped"),
+        (r.tiny_component_faces, "faces in them"),
+        (r.unused_vertices, "unused vertices removed"),
+    ]
+    .iter()
+    .filter(|(n, _)| *n > 0)
+    .map(|(n, what)| format!("{n} {what}"))
+    .collect();
+    format!("repair: {}", parts.join(", "))
 }
 
 fn default_output(mesh: &Path) -> PathBuf {

@@ -3,7 +3,8 @@
 use super::vertex_half_edges::VertexRuns;
 use crate::{Csr, HalfEdgeId, Mesh, VertexId};
 
-/// Boundary loops as ordered vertex cycles, following the boundary half-edges' direction.
+/// Boundary loops as ordered vertex cycles, following the boundary half-edges' direction
+/// (against it across faces of the other orientation).
 ///
 /// Loops start at their lowest boundary half-edge and are listed in that order, so the result
 /// does not depend on thread timing. Where a vertex has several outgoing boundary half-edges
@@ -22,18 +23,21 @@ pub(crate) fn boundary_loops(mesh: &Mesh, out: &VertexRuns, edge_faces: &[u8]) -
         if !is_boundary(start) || used[start.idx()] {
             continue;
         }
-        let mut h = start;
+        // Each step leaves `from` along a boundary edge to `to`. The edges are followed
+        // their own way where they can be; where faces disagree on orientation a boundary
+        // edge may point back at the loop, and is then walked against its direction.
+        let (mut edge, mut from, mut to) = (start, origin(start), origin(start.next()));
         loop {
-            used[h.idx()] = true;
-            loops.push_value(VertexId(origin(h)));
-            let b = origin(h.next());
-            let next = out
-                .half_edges(b as usize)
-                .iter()
-                .copied()
-                .find(|&g| is_boundary(g) && !used[g.idx()]);
+            used[edge.idx()] = true;
+            loops.push_value(VertexId(from));
+            let runs = out.half_edges(to as usize);
+            let unused = |g: &HalfEdgeId| is_boundary(*g) && !used[g.idx()];
+            let next = match runs.iter().copied().find(unused) {
+                Some(g) => Some((g, origin(g.next()))),
+                None => runs.iter().map(|g| g.prev()).find(unused).map(|g| (g, origin(g))),
+            };
             match next {
-                Some(g) => h = g,
+                Some((g, far)) => (edge, from, to) = (g, to, far),
                 // Back at the start, or an open chain at a bowtie already traced.
                 None => break,
             }

@@ -1,0 +1,126 @@
+//! `lumen check MESH [--json]`
+
+use std::path::PathBuf;
+
+use anyhow::{Context, Result};
+use lumen_io::read_mesh;
+use lumen_mesh::{Diagnosis, Topology};
+use serde_json::json;
+
+/// Arguments of `lumen check`.
+#[derive(clap::Args)]
+#[command(after_help = "Lists what is wrong with a mesh, the first elements at fault for \
+                        each problem, and a summary.\nExit code: 0 clean, 3 problems found, \
+                        2 unreadable.\n\nExamples:\n  lumen check colon.ply\n  \
+                        lumen check colon.ply --json | jq .summary\n  \
+                        lumen extract colon.ply --repair   # weld, drop degenerate, \
+                        duplicated faces and tiny pieces")]
+pub struct Args {
+    /// Input mesh: .ply, .stl or .obj.
+    mesh: PathBuf,
+    /// Print JSON instead of text.
+    #[arg(long)]
+    json: bool,
+}
+
+/// Elements listed per problem in the text report.
+const SHOWN: usize = 10;
+
+/// Returns whether the mesh is clean (a single component with at most a few boundary loops
+/// is not a problem; several components, handles and the rest are).
+pub fn run(args: Args) -> Result<bool> {
+    let mesh = read_mesh(&args.mesh).with_context(|| format!("reading {}", args.mesh.display()))?;
+    let topology = Topology::build(&mesh)?;
+    let d = Diagnosis::of(&mesh, &topology);
+    let handles: usize = d.components.iter().map(|c| c.handles).sum();
+    let pairs = |e: &[[lumen_mesh::VertexId; 2]]| -> Vec<[u32; 2]> {
+        e.iter().map(|[a, b]| [a.0, b.0]).collect()
+    };
+    let problems: Vec<(&str, usize, serde_json::Value)> = vec![
+        ("non-manifold edges", d.non_manifold_edges.len(), json!(pairs(&d.non_manifold_edges))),
+        (
+            "non-manifold vertices",
+            d.non_manifold_vertices.len(),
+            json!(d.non_manifold_vertices.iter().map(|v| v.0).collect::<Vec<_>>()),
+        ),
+        (
+            "degenerate faces",
+            d.degenerate_faces.len(),
+            json!(d.degenerate_faces.iter().map(|f| f.0).collect::<Vec<_>>()),
+        ),
+        (
+            "zero-area faces",
+            d.zero_area_faces.len(),
+            json!(d.zero_area_faces.iter().map(|f| f.0).collect::<Vec<_>>()),
+        ),
+        (
+            "duplicated faces",
+            d.duplicate_faces.len(),
+            json!(d.duplicate_faces.iter().map(|f| f.0).collect::<Vec<_>>()),
+        ),
+        ("flipped edges", d.flipped_edges.len(), json!(pairs(&d.flipped_edges))),
+        (
+            "isolated vertices",
+            d.isolated_vertices.len(),
+            json!(d.isolated_vertices.iter().map(|v| v.0).collect::<Vec<_>>()),
+        ),
+        ("extra components", d.components.len().saturating_sub(1), json!(null)),
+        ("handles", handles, json!(null)),
+    ];
+    let found: Vec<_> = problems.iter().filter(|p| p.1 > 0).collect();
+    let clean = found.is_empty();
+    if args.json {
+        let mut report = serde_json::Map::new();
+        for (name, count, at) in &problems {
+            report.insert(name.replace([' ', '-'], "_"), json!({ "count": count, "at": at }));
+        }
+        let components: Vec<_> = d
+            .components
+            .iter()
+            .map(|c| {
+                json!({ "faces": c.faces, "vertices": c.vertices,
+                        "boundary_loops": c.boundary_loops, "handles": c.handles })
+            })
+            .collect();
+        let value = json!({
+            "file": args.mesh.display().to_string(),
+            "problems": report,
+            "components": components,
+            "summary": { "clean": clean, "problems": found.len(),
+                         "vertices": mesh.vertex_count(), "triangles": mesh.face_count() },
+        });
+        println!("{}", serde_json::to_string_pretty(&value)?);
+        return Ok(clean);
+    }
+    println!(
+        "{}: {} vertices, {} triangles",
+        args.mesh.display(),
+        mesh.vertex_count(),
+        mesh.face_count()
+    );
+    for (name, count, at) in &found {
+        let list = at.as_array().map(|a| {
+            let shown: Vec<String> = a.iter().take(SHOWN).map(|x| x.to_string()).collect();
+            let more = if a.len() > SHOWN {
+                format!(" and {} more", a.len() - SHOWN)
+            } else {
+                String::new()
+            };
+            format!(": {}{more}", shown.join(" "))
+        });
+        println!("  {name:<22} {count}{}", list.unwrap_or_default());
+    }
+    for (i, c) in d.components.iter().enumerate() {
+        println!(
+            "  component {i:<12} {} faces, {} vertices, {} boundary loop(s), {} handle(s)",
+            c.faces, c.vertices, c.boundary_loops, c.handles
+        );
+    }
+    if clean {
+        println!("clean");
+    } else {
+        let names: Vec<&str> = found.iter().map(|p| p.0).collect();
+        println!("{} problem(s): {}", found.len(), names.join(", "));
+    }
+    Ok(clean)
+}

@@ -1,0 +1,212 @@
+//! What is wrong with a mesh, for `lumen check`: each problem with the elements at fault.
+
+use rayon::prelude::*;
+
+use crate::{Components, FaceId, HalfEdgeId, Mesh, Topology, VertexId};
+
+/// The problems found in a mesh, each listing the elements at fault (ascending).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Diagnosis {
+    /// Edges shared by three or more faces, as ascending vertex pairs.
+    pub non_manifold_edges: Vec<[VertexId; 2]>,
+    /// Vertices where two or more fans of faces meet only at the vertex (a bowtie).
+    pub non_manifold_vertices: Vec<VertexId>,
+    /// Faces with a repeated vertex index.
+    pub degenerate_faces: Vec<FaceId>,
+    /// Faces with three distinct vertices but no area (collinear or coincident corners).
+    pub zero_area_faces: Vec<FaceId>,
+    /// Faces on the same three vertices as an earlier face (the earlier one is not listed).
+    pub duplicate_faces: Vec<FaceId>,
+    /// Edges whose two faces run along them the same way: the orientation flips there.
+    pub flipped_edges: Vec<[VertexId; 2]>,
+    /// Vertices on no face.
+    pub isolated_vertices: Vec<VertexId>,
+    /// The connected components, largest first.
+    pub components: Vec<ComponentSummary>,
+}
+
+/// One connected component's size and shape.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct ComponentSummary {
+    /// Non-degenerate faces.
+    pub faces: usize,
+    /// Vertices on those faces.
+    pub vertices: usize,
+    /// Boundary loops.
+    pub boundary_loops: usize,
+    /// Handles (genus) from the Euler characteristic, V - E + F = 2 - 2 g - b; meaningful
+    /// only where the component is manifold and consistently oriented.
+    pub handles: usize,
+}
+
+impl Diagnosis {
+    /// Finds every problem of `mesh` (with its `topology`).
+    pub fn of(mesh: &Mesh, topology: &Topology) -> Self {
+        Self {
+            non_manifold_edges: topology.non_manifold_edges().to_vec(),
+            non_manifold_vertices: non_manifold_vertices(mesh, topology),
+            degenerate_faces: topology.degenerate_faces().to_vec(),
+            zero_area_faces: zero_area_faces(mesh),
+            duplicate_faces: duplicate_faces(mesh),
+            flipped_edges: flipped_edges(mesh, topology),
+            isolated_vertices: (0..mesh.vertex_count() as u32)
+                .map(VertexId)
+                .filter(|&v| !topology.is_used(v))
+                .collect(),
+            components: components(mesh, topology),
+        }
+    }
+
+    /// Whether nothing but the component count could get in a centerline's way: no
+    /// non-manifold, degenerate, duplicated or flipped elements and no isolated vertices.
+    pub fn is_clean(&self) -> bool {
+        self.non_manifold_edges.is_empty()
+            && self.non_manifold_vertices.is_empty()
+            && self.degenerate_faces.is_empty()
+            && self.zero_area_faces.is_empty()
+            && self.duplicate_faces.is_empty()
+            && self.flipped_edges.is_empty()
+            && self.isolated_vertices.is_empty()
+    }
+}
+
+/// Whether face `f`'s corners span no area, relative to its size (coincident corners
+/// included).
+pub(crate) fn has_zero_area(mesh: &Mesh, f: FaceId) -> bool {
+    let [a, b, c] = mesh.triangle(f).map(|v| mesh.position(v).map(f64::from));
+    let sub = |p: [f64; 3], q: [f64; 3]| [p[0] - q[0], p[1] - q[1], p[2] - q[2]];
+    let norm2 = |u: [f64; 3]| u[0] * u[0] + u[1] * u[1] + u[2] * u[2];
+    let (u, w) = (sub(b, a), sub(c, a));
+    let cross = [u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]];
+    let longest = norm2(u).max(norm2(w)).max(norm2(sub(c, b)));
+    norm2(cross) <= 1e-24 * longest * longest
+}
+
+fn zero_area_faces(mesh: &Mesh) -> Vec<FaceId> {
+    (0..mesh.face_count() as u32)
+        .into_par_iter()
+        .map(FaceId)
+        .filter(|&f| {
+            let [a, b, c] = mesh.triangle(f);
+            a != b && b != c && c != a && has_zero_area(mesh, f)
+        })
+        .collect()
+}
+
+/// Faces whose sorted vertex triple repeats an earlier face's.
+pub(crate) fn duplicate_faces(mesh: &Mesh) -> Vec<FaceId> {
+    let mut keyed: Vec<([u32; 3], u32)> = mesh
+        .triangles
+        .par_iter()
+        .enumerate()
+        .map(|(f, t)| {
+            let mut k = *t;
+            k.sort_unstable();
+            (k, f as u32)
+        })
+        .collect();
+    keyed.par_sort_unstable();
+    let mut out: Vec<FaceId> =
+        keyed.windows(2).filter(|w| w[0].0 == w[1].0).map(|w| FaceId(w[1].1)).collect();
+    out.sort_unstable();
+    out
+}
+
+fn flipped_edges(mesh: &Mesh, topology: &Topology) -> Vec<[VertexId; 2]> {
+    let source = |h: HalfEdgeId| mesh.triangles[h.face().idx()][h.corner() as usize];
+    (0..3 * mesh.face_count() as u32)
+        .into_par_iter()
+        .map(HalfEdgeId)
+        .filter_map(|h| {
+            let t = topology.twin(h);
+            (!t.is_none() && h < t && source(h) == source(t)).then(|| {
+                let (a, b) = (source(h), source(h.next()));
+                [VertexId(a.min(b)), VertexId(a.max(b))]
+            })
+        })
+        .collect()
+}
+
+/// Vertices whose faces fall into more than one fan when joined across their shared edges.
+fn non_manifold_vertices(mesh: &Mesh, topology: &Topology) -> Vec<VertexId> {
+    (0..mesh.vertex_count() as u32)
+        .into_par_iter()
+        .map(VertexId)
+        .filter(|&v| {
+            let around = topology.half_edges_from(v);
+            if around.len() < 2 {
+                return false;
+            }
+            // A union-find over the few faces around v.
+            let mut parent: Vec<usize> = (0..around.len()).collect();
+            fn root(parent: &mut [usize], mut i: usize) -> usize {
+                while parent[i] != i {
+                    parent[i] = parent[parent[i]];
+                    i = parent[i];
+                }
+                i
+            }
+            for (i, &h) in around.iter().enumerate() {
+                for e in [h, h.prev()] {
+                    let t = topology.twin(e);
+                    if t.is_none() {
+                        continue;
+                    }
+                    if let Some(j) = around.iter().position(|g| g.face() == t.face()) {
+                        let (a, b) = (root(&mut parent, i), root(&mut parent, j));
+                        parent[a] = b;
+                    }
+                }
+            }
+            let first = root(&mut parent, 0);
+            (1..around.len()).any(|i| root(&mut parent, i) != first)
+        })
+        .collect()
+}
+
+fn components(mesh: &Mesh, topology: &Topology) -> Vec<ComponentSummary> {
+    let labels = Components::build(mesh);
+    let n = labels.count();
+    let (mut faces, mut vertices, mut loops) = (vec![0usize; n], vec![0usize; n], vec![0usize; n]);
+    let mut edges = vec![0.0f64; n];
+    let degenerate: std::collections::HashSet<FaceId> =
+        topology.degenerate_faces().iter().copied().collect();
+    for (f, t) in mesh.triangles.iter().enumerate() {
+        let f = FaceId(f as u32);
+        if degenerate.contains(&f) {
+            continue;
+        }
+        let Some(c) = labels.of(VertexId(t[0])) else { continue };
+        faces[c as usize] += 1;
+        for corner in 0..3 {
+            // Each edge's k half-edges count 1/k each.
+            let k = topology.edge_face_count(HalfEdgeId::new(f, corner)).max(1);
+            edges[c as usize] += 1.0 / k as f64;
+        }
+    }
+    for v in (0..mesh.vertex_count() as u32).map(VertexId) {
+        if let (true, Some(c)) = (topology.is_used(v), labels.of(v)) {
+            vertices[c as usize] += 1;
+        }
+    }
+    for lp in topology.boundary_loops().iter() {
+        if let Some(c) = lp.first().and_then(|&v| labels.of(v)) {
+            loops[c as usize] += 1;
+        }
+    }
+    let mut out: Vec<ComponentSummary> = (0..n)
+        .map(|c| {
+            let euler = vertices[c] as i64 - edges[c].round() as i64 + faces[c] as i64;
+            let handles = ((2 - euler - loops[c] as i64) / 2).max(0) as usize;
+            ComponentSummary {
+                faces: faces[c],
+                vertices: vertices[c],
+                boundary_loops: loops[c],
+                handles,
+            }
+        })
+        .filter(|c| c.faces > 0)
+        .collect();
+    out.sort_by_key(|c| std::cmp::Reverse(c.faces));
+    out
+}
