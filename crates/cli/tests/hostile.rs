@@ -138,6 +138,17 @@ fn non_manifold_edge_is_listed_by_its_vertex_pair() {
         extract(&mesh, &Options::default()),
         Err(CenterlineError::UnsupportedTopology { boundary_loops: 3, .. })
     ));
+    // A face repeated in the wall makes its three edges non-manifold but leaves two ends:
+    // the centerline is still the tube's.
+    let mut doubled = tube();
+    let base = extract(&doubled, &Options::default()).unwrap();
+    let f = doubled.triangles[doubled.face_count() / 2];
+    doubled.triangles.push(f);
+    let d = Diagnosis::of(&doubled, &Topology::build(&doubled).unwrap());
+    assert_eq!(d.non_manifold_edges.len(), 3);
+    let cl = extract(&doubled, &Options::default()).unwrap();
+    let far = cl.points.iter().map(|p| off_polyline(*p, &base.points)).fold(0.0, f64::max);
+    assert!(far < 0.01 * 5.0, "{far}");
 }
 
 #[test]
