@@ -846,3 +846,47 @@ write_mesh {:.0} MB/s",
     );
     fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn truncated_text_and_stl_give_the_documented_kinds() {
+    let mesh = tube(5, 3);
+    let full = mesh.triangles.len();
+    let cases = [
+        (encode(&mesh, MeshEncoding::PlyAscii), Format::Ply),
+        (encode(&mesh, MeshEncoding::Obj), Format::Obj),
+        (encode(&mesh, MeshEncoding::StlBinary), Format::Stl),
+        (encode(&mesh, MeshEncoding::StlAscii), Format::Stl),
+    ];
+    for (bytes, format) in cases {
+        let mut kinds = std::collections::BTreeMap::new();
+        for cut in 0..bytes.len() {
+            let kind = match read_mesh_bytes(&bytes[..cut], format) {
+                // Only a format without counts (OBJ, ASCII STL) can end early and still be a
+                // mesh, a prefix of the whole; ASCII PLY only when the cut is in its last line
+                // (a number cut short there reads as the shorter number).
+                Ok(m) => {
+                    let countless = matches!(format, Format::Obj) || bytes.starts_with(b"solid");
+                    let last_line = !bytes[cut..bytes.len() - 1].contains(&b'\n');
+                    assert!(countless || last_line, "{format:?} cut at {cut}");
+                    assert!(m.triangles.len() <= full && (countless || m.triangles.len() == full));
+                    "mesh"
+                }
+                Err(IoError::Truncated { .. }) => "truncated",
+                Err(IoError::Header { .. }) => "header",
+                Err(IoError::CountTooLarge { .. }) => "count too large",
+                Err(IoError::Parse { .. }) => "parse",
+                Err(IoError::BadFace { .. }) => "bad face",
+                Err(IoError::IndexOutOfRange { .. }) => "index",
+                Err(e) => panic!("{format:?} cut at {cut}: {e}"),
+            };
+            *kinds.entry(kind).or_insert(0) += 1;
+        }
+        // Every cut of a binary file is an error; of a text one, most are.
+        let meshes = kinds.get("mesh").copied().unwrap_or(0);
+        let binary = matches!(format, Format::Stl) && !bytes.starts_with(b"solid");
+        assert!(
+            if binary { meshes == 0 } else { meshes * 2 < bytes.len() },
+            "{format:?}: {kinds:?}"
+        );
+    }
+}
