@@ -4,7 +4,9 @@
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
-use lumen_mesh::{Components, HalfEdgeId, Mesh, MeshError, Topology, VertexId};
+use lumen_mesh::{
+    repair, Components, Diagnosis, HalfEdgeId, Mesh, MeshError, RepairOptions, Topology, VertexId,
+};
 
 fuzz_target!(|data: &[u8]| {
     // One byte of vertex count, then a u8 index per corner; indices may run past the count.
@@ -35,10 +37,27 @@ fuzz_target!(|data: &[u8]| {
         }
         assert!(count as usize <= faces as usize);
     }
-    for &f in topology.degenerate_faces() {
-        let [a, b, c] = mesh.triangle(f);
-        assert!(a == b || b == c || c == a, "{f:?} is not degenerate");
+    // Twins lie on the same vertex pair; the degenerate faces are exactly those with a
+    // repeated vertex.
+    let pair = |h: HalfEdgeId| {
+        let t = mesh.triangles[h.face().idx()];
+        let (a, b) = (t[h.corner() as usize], t[(h.corner() as usize + 1) % 3]);
+        (a.min(b), a.max(b))
+    };
+    for h in (0..half_edges).map(HalfEdgeId) {
+        let t = topology.twin(h);
+        if t != HalfEdgeId::NONE {
+            assert_eq!(pair(h), pair(t), "twins of {h} on different edges");
+        }
     }
+    let repeated: Vec<u32> = (0..faces)
+        .filter(|&f| {
+            let [a, b, c] = triangles[f as usize];
+            a == b || b == c || c == a
+        })
+        .collect();
+    let listed: Vec<u32> = topology.degenerate_faces().iter().map(|f| f.0).collect();
+    assert_eq!(listed, repeated);
     let nm = topology.non_manifold_edges();
     assert!(nm.windows(2).all(|w| w[0] < w[1]), "non-manifold edges unsorted or repeated");
     assert!(nm.iter().all(|&[a, b]| a < b && b.0 < n));
@@ -54,7 +73,27 @@ fuzz_target!(|data: &[u8]| {
             assert!(topology.neighbours(w).any(|u| u == v), "{v} -> {w} is one-sided");
         }
     }
+    // Each non-manifold edge has three or more faces.
+    for &[a, b] in nm {
+        let on = triangles.iter().filter(|t| t.contains(&a.0) && t.contains(&b.0)).count();
+        assert!(on >= 3, "{a}-{b} on {on} faces");
+    }
+    // What check finds is in range; repair leaves a valid mesh with nothing left to drop,
+    // and accounts for every vertex.
+    let d = Diagnosis::of(&mesh, &topology);
+    assert!(d.duplicate_faces.iter().chain(&d.zero_area_faces).all(|f| f.0 < faces));
+    assert!(d.components.iter().map(|c| c.faces).sum::<usize>() <= faces as usize);
+    let (fixed, report) = repair(&mesh, &RepairOptions::default()).expect("valid input");
+    fixed.validate().unwrap();
+    let fixed_topology = Topology::build(&fixed).unwrap();
+    let again = Diagnosis::of(&fixed, &fixed_topology);
+    assert!(again.degenerate_faces.is_empty() && again.duplicate_faces.is_empty());
+    assert!(again.isolated_vertices.is_empty());
+    assert_eq!(fixed.vertex_count() + report.welded_vertices + report.unused_vertices, n as usize);
     let components = Components::build(&mesh);
     assert!(components.count() <= n as usize);
-    assert!(components.labels().iter().all(|&c| c == u32::MAX || (c as usize) < components.count()));
+    assert!(components
+        .labels()
+        .iter()
+        .all(|&c| c == u32::MAX || (c as usize) < components.count()));
 });

@@ -37,11 +37,13 @@ pub struct Centerline {
     pub points: Vec<[f64; 3]>,
     /// Radius at each point. `planar`: the maximum inscribed sphere's radius, the distance
     /// from the point to the nearest surface vertex (as VMTK's MaximumInscribedSphereRadius;
-    /// on a coarse mesh the flat faces between the vertices come a few percent nearer). `paper`: the mean distance of the
-    /// section's vertices to the centroid, as the paper defines it.
+    /// on a coarse mesh the flat faces between the vertices come a few percent nearer).
+    /// `paper`: the mean distance of the section's vertices to the centroid, as the paper
+    /// defines it.
     pub radii: Vec<f64>,
-    /// Mean radius of each point's section: the mean distance of the section's boundary
-    /// (`planar`: the cut polygon, weighted by length; `paper`: the ring's vertices) to it.
+    /// Mean radius of each point's section: the mean distance of the section's boundary to
+    /// its centroid (`planar`: the cut's points moved onto the wall, weighted by length;
+    /// `paper`: the ring's vertices).
     pub section_radii: Vec<f64>,
     /// Arc length from the first point along the polyline.
     pub arc_length: Vec<f64>,

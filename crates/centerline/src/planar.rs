@@ -101,15 +101,22 @@ pub fn planar_centerline(
                 // The chords cut inside the wall, unevenly around the section. The wall
                 // section is taken about the cut's origin, the last pass's point: the passes
                 // re-centre it.
-                if let Some(wall) = wall_section(mesh, &plane, p, bend, &mut polygon, &edges) {
-                    (centroid, area) = wall;
+                // (Not where the wall comes out far from the chords: on a tube it adds their
+                // segments, a few percent, and more means a bend estimate gone wrong.)
+                let chords = polygon.clone();
+                match wall_section(mesh, &plane, p, bend, &mut polygon, &edges) {
+                    Some((c, a)) if a >= area && a <= 1.5 * area && in_box(c, &polygon) => {
+                        (centroid, area) = (c, a);
+                    }
+                    _ => polygon = chords,
                 }
                 let equivalent = (area / std::f64::consts::PI).sqrt();
                 // A cut far from its ring, much longer than it (the plane ran along the
                 // wall) or much smaller (it caught a pocket of the wall, not the lumen).
                 let plausible = centroid.distance(p) < 2.0 * ring_r
                     && perimeter < 4.0 * std::f64::consts::TAU * ring_r
-                    && equivalent > 0.3 * ring_r;
+                    && equivalent > 0.3 * ring_r
+                    && equivalent < 3.0 * ring_r;
                 if !plausible {
                     return None;
                 }
@@ -171,6 +178,13 @@ pub fn planar_centerline(
     Centerline::with_section_radii(points, inscribed, out_radii, Method::Planar)
 }
 
+/// Whether `p` lies in the bounding box of `points`.
+fn in_box(p: DVec3, points: &[DVec3]) -> bool {
+    let lo = points.iter().copied().fold(DVec3::INFINITY, DVec3::min);
+    let hi = points.iter().copied().fold(DVec3::NEG_INFINITY, DVec3::max);
+    p.cmpge(lo).all() && p.cmple(hi).all()
+}
+
 /// Inlet point, the kept stations, outlet point.
 fn polyline(inlet: DVec3, points: &[Option<DVec3>], outlet: DVec3) -> Vec<DVec3> {
     let mut line = vec![inlet];
@@ -199,7 +213,13 @@ fn tangents(line: &[DVec3], radii: &[f64]) -> Vec<(DVec3, DVec3)> {
             let h = radii[i - 1];
             let (ahead, behind) = (at(s[i] + h), at(s[i] - h));
             let t = (ahead - behind).try_normalize().unwrap_or(DVec3::Z);
-            let bend = (ahead + behind - 2.0 * line[i]) / (h * h);
+            // The second difference over the spans actually there (shorter near the ends).
+            let (a, b) = (s[i] - (s[i] - h).max(0.0), (s[i] + h).min(s[line.len() - 1]) - s[i]);
+            let bend = if a > 0.0 && b > 0.0 {
+                2.0 * ((behind - line[i]) * b + (ahead - line[i]) * a) / (a * b * (a + b))
+            } else {
+                DVec3::ZERO
+            };
             (t, bend - t * bend.dot(t))
         })
         .collect()

@@ -4,7 +4,8 @@ use glam::DVec3;
 
 /// Each inner point replaced by the value at its arc length of a weighted least-squares
 /// quadratic through the inner points within `width` local radii of it (weights
-/// 1 - (σ / h)², and with `by_slope` less where the radius changes fast along the line). The two end points, the boundary loops' centroids, stay as they are.
+/// 1 - (σ / h)², and with `by_slope` less where the radius changes fast along the line).
+/// The two end points, the boundary loops' centroids, stay as they are.
 ///
 /// A quadratic follows a bend to second order, so on a smooth curve this removes scatter
 /// without pulling the points inwards, as a moving average would; where the window would

@@ -84,7 +84,9 @@ fn integrate(polar: &[(DVec3, f64)], n: DVec3) -> Option<(f64, DVec3)> {
         let (u1, r1) = polar[(i + 1) % polar.len()];
         let d = angle(u0.cross(u1).dot(n), u0.dot(u1));
         total += d;
-        turns[(d > 0.0) as usize] = true;
+        if d != 0.0 {
+            turns[(d > 0.0) as usize] = true;
+        }
         let (um, rm) = ((u0 + u1).normalize_or_zero(), 0.5 * (r0 + r1));
         let k = d / 6.0;
         area += k * 0.5 * (r0 * r0 + 4.0 * rm * rm + r1 * r1);

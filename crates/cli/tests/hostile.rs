@@ -113,12 +113,37 @@ fn zero_area_and_duplicated_triangles_are_found_and_repaired() {
     assert_eq!(d.degenerate_faces.len(), 1);
     assert_eq!(d.zero_area_faces.len(), 1);
     assert_eq!(d.duplicate_faces.len(), 2);
+    // The collinear face is a piece of its own, dropped as tiny; its vertices go with it.
     let (fixed, report) = repair(&mesh, &RepairOptions::default()).unwrap();
-    assert_eq!(report.degenerate_faces, 2);
+    assert_eq!(report.degenerate_faces, 1);
     assert_eq!(report.duplicate_faces, 2);
+    assert_eq!((report.tiny_components, report.tiny_component_faces), (1, 1));
+    assert_eq!(report.unused_vertices, 3);
     assert_eq!(fixed.face_count(), f);
     assert!(Diagnosis::of(&fixed, &Topology::build(&fixed).unwrap()).is_clean());
     assert!(max_gap(&clean, &extract(&fixed, &Options::default()).unwrap()) < 1e-9);
+}
+
+#[test]
+fn zero_area_face_closing_a_t_junction_is_listed_but_kept() {
+    // Split one face at the middle of its edge a-b, and close the T-junction with the
+    // zero-area face b-m-a against the unsplit neighbour: still one closed wall.
+    let mut mesh = tube();
+    let base = extract(&mesh, &Options::default()).unwrap();
+    let f = mesh.face_count() / 2;
+    let [a, b, c] = mesh.triangles[f];
+    let (pa, pb) = (mesh.positions[a as usize], mesh.positions[b as usize]);
+    mesh.positions.push([0, 1, 2].map(|k| 0.5 * (pa[k] + pb[k])));
+    let m = mesh.vertex_count() as u32 - 1;
+    mesh.triangles[f] = [a, m, c];
+    mesh.triangles.extend([[m, b, c], [b, m, a]]);
+    let d = Diagnosis::of(&mesh, &Topology::build(&mesh).unwrap());
+    assert_eq!(d.zero_area_faces.len(), 1);
+    let (fixed, report) = repair(&mesh, &RepairOptions::default()).unwrap();
+    assert!(report.is_empty(), "{report:?}");
+    let cl = extract(&fixed, &Options::default()).unwrap();
+    let far = cl.points.iter().map(|p| off_polyline(*p, &base.points)).fold(0.0, f64::max);
+    assert!(far < 0.01 * 5.0, "{far}");
 }
 
 #[test]
@@ -171,8 +196,11 @@ fn inconsistent_orientation_changes_nothing_but_is_reported() {
     for t in mesh.triangles.iter_mut().step_by(3) {
         t.swap(1, 2);
     }
-    let d = Diagnosis::of(&mesh, &Topology::build(&mesh).unwrap());
-    assert!(!d.flipped_edges.is_empty());
+    let topology = Topology::build(&mesh).unwrap();
+    assert_eq!(topology.boundary_loops().len(), 2);
+    let d = Diagnosis::of(&mesh, &topology);
+    // Every third face flipped: each has three edges, none shared by two flipped faces here.
+    assert!(d.flipped_edges.len() >= mesh.face_count() / 3, "{}", d.flipped_edges.len());
     let cl = extract(&mesh, &Options::default()).unwrap();
     assert!(max_gap(&base, &cl) < 1e-4 * 5.0, "moved by {}", max_gap(&base, &cl));
 }
@@ -216,8 +244,7 @@ fn needle_triangles_keep_it_centred() {
 }
 
 #[test]
-fn self_intersecting_tube_gives_a_result_or_an_error_quickly() {
-    // Pitch 2πb = 19 under the tube's diameter 2r = 24: the turns run through each other.
+fn self_intersecting_tube_still_gives_a_centerline_inside_its_box() {
     // The paper's helix squashed along its axis to a tenth: its turns, 7.5 apart, run through
     // each other's walls (the tube is 10 across).
     let params = HelixParams { triangles: 4_000, ..HelixParams::default() };
@@ -225,13 +252,14 @@ fn self_intersecting_tube_gives_a_result_or_an_error_quickly() {
     for p in &mut mesh.positions {
         p[2] *= 0.1;
     }
-    let start = std::time::Instant::now();
-    match extract(&mesh, &Options::default()) {
-        Ok(cl) => assert!(cl.points.iter().flatten().all(|c| c.is_finite())),
-        Err(CenterlineError::UnsupportedTopology { .. }) => {}
-        Err(e) => panic!("{e}"),
+    // The topology is a tube's, so there is a centerline: finite, inside the mesh's box, and
+    // along the squashed helix (about two turns of 25 around, a tenth of the rise).
+    let cl = extract(&mesh, &Options::default()).unwrap();
+    let (lo, hi) = mesh.bounding_box().unwrap();
+    for p in &cl.points {
+        assert!((0..3).all(|k| p[k].is_finite() && p[k] >= lo[k] as f64 && p[k] <= hi[k] as f64));
     }
-    assert!(start.elapsed().as_secs_f64() < 1.0);
+    assert!(cl.length() > 2.0 * std::f64::consts::TAU * 20.0, "length {}", cl.length());
 }
 
 #[test]
@@ -245,7 +273,7 @@ fn non_finite_coordinates_name_the_vertex() {
     std::fs::write(&path, &bytes).unwrap();
     let out = lumen(&["extract", path.to_str().unwrap(), "-o", scratch("n.csv").to_str().unwrap()]);
     assert_eq!(out.status.code(), Some(2));
-    assert!(stderr(&out).contains("17"), "{}", stderr(&out));
+    assert!(stderr(&out).contains("vertex 17"), "{}", stderr(&out));
 }
 
 #[test]

@@ -9,7 +9,8 @@ use crate::{Components, FaceId, HalfEdgeId, Mesh, Topology, VertexId};
 pub struct Diagnosis {
     /// Edges shared by three or more faces, as ascending vertex pairs.
     pub non_manifold_edges: Vec<[VertexId; 2]>,
-    /// Vertices where two or more fans of faces meet only at the vertex (a bowtie).
+    /// Vertices whose faces do not form one fan across manifold edges: a bowtie, where fans
+    /// meet only at the vertex, and the ends of every non-manifold edge.
     pub non_manifold_vertices: Vec<VertexId>,
     /// Faces with a repeated vertex index.
     pub degenerate_faces: Vec<FaceId>,
@@ -19,7 +20,7 @@ pub struct Diagnosis {
     pub duplicate_faces: Vec<FaceId>,
     /// Edges whose two faces run along them the same way: the orientation flips there.
     pub flipped_edges: Vec<[VertexId; 2]>,
-    /// Vertices on no face.
+    /// Vertices on no (non-degenerate) face.
     pub isolated_vertices: Vec<VertexId>,
     /// The connected components, largest first.
     pub components: Vec<ComponentSummary>,
@@ -57,8 +58,9 @@ impl Diagnosis {
         }
     }
 
-    /// Whether nothing but the component count could get in a centerline's way: no
-    /// non-manifold, degenerate, duplicated or flipped elements and no isolated vertices.
+    /// Whether no element is at fault: no non-manifold, degenerate, zero-area, duplicated or
+    /// flipped elements and no isolated vertices (the components and their handles are
+    /// reported, not judged).
     pub fn is_clean(&self) -> bool {
         self.non_manifold_edges.is_empty()
             && self.non_manifold_vertices.is_empty()
@@ -79,7 +81,11 @@ pub(crate) fn has_zero_area(mesh: &Mesh, f: FaceId) -> bool {
     let (u, w) = (sub(b, a), sub(c, a));
     let cross = [u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]];
     let longest = norm2(u).max(norm2(w)).max(norm2(sub(c, b)));
-    norm2(cross) <= 1e-24 * longest * longest
+    // No height to f32 precision: a point put on a segment rounds off it by a few units in
+    // the last place of its coordinates, about 1e-7 of their size.
+    let size = [a, b, c].iter().flatten().fold(0.0f64, |m, x| m.max(x.abs()));
+    let height_sq = norm2(cross) / longest.max(f64::MIN_POSITIVE);
+    height_sq <= (1e-6 * size).powi(2) || norm2(cross) <= 1e-14 * longest * longest
 }
 
 fn zero_area_faces(mesh: &Mesh) -> Vec<FaceId> {
@@ -114,7 +120,7 @@ pub(crate) fn duplicate_faces(mesh: &Mesh) -> Vec<FaceId> {
 
 fn flipped_edges(mesh: &Mesh, topology: &Topology) -> Vec<[VertexId; 2]> {
     let source = |h: HalfEdgeId| mesh.triangles[h.face().idx()][h.corner() as usize];
-    (0..3 * mesh.face_count() as u32)
+    let mut edges: Vec<[VertexId; 2]> = (0..3 * mesh.face_count() as u32)
         .into_par_iter()
         .map(HalfEdgeId)
         .filter_map(|h| {
@@ -124,7 +130,9 @@ fn flipped_edges(mesh: &Mesh, topology: &Topology) -> Vec<[VertexId; 2]> {
                 [VertexId(a.min(b)), VertexId(a.max(b))]
             })
         })
-        .collect()
+        .collect();
+    edges.sort_unstable();
+    edges
 }
 
 /// Vertices whose faces fall into more than one fan when joined across their shared edges.

@@ -7,6 +7,9 @@
 //! One-to-many relations are [`Csr`] groups (offsets plus values); ids are typed
 //! ([`VertexId`], [`FaceId`], [`HalfEdgeId`]) with `u32::MAX` as the "none" sentinel.
 //!
+//! [`Diagnosis`] lists what is wrong with a mesh (for `lumen check`) and [`repair`] fixes what
+//! is safe to fix (for `lumen extract --repair`).
+//!
 //! This crate does no I/O; `lumen-io` fills a [`Mesh`] from files.
 //!
 //! ```

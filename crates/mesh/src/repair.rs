@@ -2,13 +2,14 @@
 
 use std::collections::HashMap;
 
-use crate::diagnosis::{duplicate_faces, has_zero_area};
-use crate::{Components, FaceId, Mesh, MeshError, VertexId};
+use crate::diagnosis::duplicate_faces;
+use crate::{Components, Mesh, MeshError, VertexId};
 
 /// What [`repair`] does.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RepairOptions {
-    /// Vertices closer than this are welded into one (0: only exact duplicates).
+    /// Vertices closer than this are welded into one (0: only exact duplicates; so is one too
+    /// small against the coordinates to make grid cells of).
     pub weld_tolerance: f32,
     /// Components with fewer faces than this fraction of the largest one's are dropped.
     pub tiny_component: f64,
@@ -25,11 +26,11 @@ impl Default for RepairOptions {
 pub struct RepairReport {
     /// Vertices merged into another within the tolerance.
     pub welded_vertices: usize,
-    /// Faces dropped for a repeated vertex (after welding) or no area.
+    /// Faces dropped for a repeated vertex (after welding).
     pub degenerate_faces: usize,
     /// Faces dropped as repeats of an earlier face on the same three vertices.
     pub duplicate_faces: usize,
-    /// Components dropped as tiny, and their faces.
+    /// Components dropped as tiny.
     pub tiny_components: usize,
     /// Faces of those components.
     pub tiny_component_faces: usize,
@@ -44,21 +45,20 @@ impl RepairReport {
     }
 }
 
-/// Welds vertices within the tolerance, drops degenerate, zero-area and duplicated faces and
-/// tiny components, and removes the vertices left on no face. Never moves a kept vertex.
+/// Welds vertices within the tolerance, drops the faces left with a repeated vertex and the
+/// duplicated faces and tiny components, and removes the vertices left on no face. Never
+/// moves a kept vertex. Zero-area faces with three distinct vertices are kept: inside a wall
+/// they close it, and dropping one would open a hole.
 pub fn repair(mesh: &Mesh, options: &RepairOptions) -> Result<(Mesh, RepairReport), MeshError> {
+    mesh.validate()?;
     let mut report = RepairReport::default();
     let (mut remap, welded) = weld(&mesh.positions, options.weld_tolerance);
     report.welded_vertices = welded;
     let welded_triangles: Vec<[u32; 3]> =
         mesh.triangles.iter().map(|t| t.map(|v| remap[v as usize])).collect();
     let welded_mesh = Mesh { positions: mesh.positions.clone(), triangles: welded_triangles };
-    let mut keep: Vec<bool> = (0..welded_mesh.face_count() as u32)
-        .map(|f| {
-            let [a, b, c] = welded_mesh.triangles[f as usize];
-            a != b && b != c && c != a && !has_zero_area(&welded_mesh, FaceId(f))
-        })
-        .collect();
+    let mut keep: Vec<bool> =
+        welded_mesh.triangles.iter().map(|&[a, b, c]| a != b && b != c && c != a).collect();
     report.degenerate_faces = keep.iter().filter(|&&k| !k).count();
     for f in duplicate_faces(&welded_mesh) {
         if keep[f.idx()] {
@@ -104,19 +104,24 @@ pub fn repair(mesh: &Mesh, options: &RepairOptions) -> Result<(Mesh, RepairRepor
             positions.push(mesh.positions[v]);
         }
     }
-    report.unused_vertices = mesh.vertex_count() - positions.len() - report.welded_vertices;
+    // The welded-away vertices are on no face (faces refer to the vertices they were welded
+    // to), so they are among the unused and are counted apart.
+    report.unused_vertices = (mesh.vertex_count() - report.welded_vertices)
+        .checked_sub(positions.len())
+        .expect("welded vertices are on no face");
     let triangles = triangles.iter().map(|t| t.map(|v| remap[v as usize])).collect();
     Ok((Mesh::new(positions, triangles)?, report))
 }
 
-/// Each vertex mapped to the lowest-indexed vertex within `tolerance` of it (chained through
-/// a grid of cells of that size), and how many were merged away.
+/// Each vertex mapped to an earlier kept vertex within `tolerance` of it, if any (the first
+/// found in a grid of cells of that size; not chained: of A, B, C in a row B may join A and
+/// C stay apart), and how many were merged away.
 fn weld(positions: &[[f32; 3]], tolerance: f32) -> (Vec<u32>, usize) {
     let n = positions.len();
     let mut remap: Vec<u32> = (0..n as u32).collect();
     let extent = positions.iter().flatten().fold(0.0f32, |m, c| m.max(c.abs()));
     // A tolerance too small for the grid's cell indices to tell cells apart is no tolerance.
-    if tolerance <= 0.0 || (extent / tolerance) as f64 > 1e15 {
+    if tolerance.is_nan() || tolerance <= 0.0 || (extent / tolerance) as f64 > 1e15 {
         // Exact duplicates only (-0 and 0 alike).
         let mut first: HashMap<[u32; 3], u32> = HashMap::new();
         let mut merged = 0;

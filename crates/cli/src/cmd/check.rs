@@ -26,8 +26,8 @@ pub struct Args {
 /// Elements listed per problem in the text report.
 const SHOWN: usize = 10;
 
-/// Returns whether the mesh is clean (a single component with at most a few boundary loops
-/// is not a problem; several components, handles and the rest are).
+/// Returns whether the mesh is clean: no element-level problem (see `Diagnosis::is_clean`),
+/// at least one triangle, one component and no handles.
 pub fn run(args: Args) -> Result<bool> {
     let mesh = read_mesh(&args.mesh).with_context(|| format!("reading {}", args.mesh.display()))?;
     let topology = Topology::build(&mesh)?;
@@ -64,6 +64,7 @@ pub fn run(args: Args) -> Result<bool> {
             d.isolated_vertices.len(),
             json!(d.isolated_vertices.iter().map(|v| v.0).collect::<Vec<_>>()),
         ),
+        ("no triangles", usize::from(d.components.is_empty()), json!(null)),
         ("extra components", d.components.len().saturating_sub(1), json!(null)),
         ("handles", handles, json!(null)),
     ];

@@ -34,8 +34,8 @@ pub struct Args {
     #[arg(long)]
     reverse: bool,
     /// Repair what is safe to repair first: weld vertices (see --weld-tolerance), drop
-    /// degenerate, zero-area and duplicated faces and components under 1% of the largest
-    /// one's faces; what changed is printed on stderr.
+    /// degenerate and duplicated faces and components under 1% of the largest one's faces;
+    /// what changed is printed on stderr.
     #[arg(long)]
     repair: bool,
     /// With --repair, weld vertices closer than D (in the mesh's units) [default: 0, exact
@@ -65,7 +65,10 @@ pub fn run(args: Args) -> Result<()> {
     let progress = Progress::start(format!("reading {}", args.mesh.display()), args.quiet);
     let mut mesh =
         read_mesh(&args.mesh).with_context(|| format!("reading {}", args.mesh.display()))?;
+    let input = InputCounts { vertices: mesh.vertex_count(), triangles: mesh.face_count() };
+    let mut repaired_note = None;
     if args.repair {
+        progress.stage(format!("repairing {}", args.mesh.display()));
         let tolerance = args.weld_tolerance.unwrap_or(0.0);
         if !(tolerance.is_finite() && tolerance >= 0.0) {
             return Err(
@@ -75,9 +78,7 @@ pub fn run(args: Args) -> Result<()> {
         let options = RepairOptions { weld_tolerance: tolerance, ..RepairOptions::default() };
         let (repaired, report) = repair(&mesh, &options)
             .with_context(|| format!("repairing {}", args.mesh.display()))?;
-        if !args.quiet {
-            eprintln!("{}", describe(&report));
-        }
+        repaired_note = Some(describe(&report));
         mesh = repaired;
     }
     progress.stage(format!("extracting the centerline of {} triangles", mesh.face_count()));
@@ -91,10 +92,12 @@ pub fn run(args: Args) -> Result<()> {
         centerline = centerline.resampled(step)?;
     }
     progress.stage(format!("writing {}", output.display()));
-    let input = InputCounts { vertices: mesh.vertex_count(), triangles: mesh.face_count() };
     write_centerline(&output, &centerline, &input)
         .with_context(|| format!("writing {}", output.display()))?;
     drop(progress);
+    if let (Some(note), false) = (repaired_note, args.quiet) {
+        eprintln!("{note}");
+    }
     if !args.quiet {
         println!(
             "{}: {} points, length {:.3}, method {}, in {:.0} ms -> {}",
@@ -119,7 +122,7 @@ fn describe(r: &RepairReport) -> String {
     }
     let parts: Vec<String> = [
         (r.welded_vertices, "vertices welded"),
-        (r.degenerate_faces, "degenerate or zero-area faces dropped"),
+        (r.degenerate_faces, "degenerate faces dropped"),
         (r.duplicate_faces, "duplicated faces dropped"),
         (r.tiny_components, "tiny components dropped"),
         (r.tiny_component_faces, "faces in them"),
