@@ -13,9 +13,10 @@ pub enum CenterlineError {
     /// The mesh has no triangles.
     #[error("the mesh has no triangles")]
     EmptyMesh,
-    /// The method needs an open tube: one component with two boundary loops.
+    /// The method needs one non-branching tube: one component with at most two boundary
+    /// loops, its ends at least two edges apart.
     #[error(
-        "method `{method}` needs an open, non-branching tube (1 component, 2 boundary loops); \
+        "method `{method}` needs one non-branching tube (1 component, at most 2 boundary loops); \
          found {components} component(s) and {boundary_loops} boundary loop(s)"
     )]
     UnsupportedTopology {

@@ -3,8 +3,8 @@
 use lumen_mesh::{Components, Mesh, Topology, VertexId};
 
 use crate::{
-    centroid_centerline, end_sections, planar_centerline, sections, Centerline, CenterlineError,
-    Method,
+    centroid_centerline, end_sections, far_ends, planar_centerline, sections, Centerline,
+    CenterlineError, Method,
 };
 
 /// How to extract a centerline.
@@ -37,10 +37,11 @@ pub fn extract_with_topology(
         boundary_loops: loops.len(),
         components: Components::build(mesh).count(),
     };
-    if loops.len() != 2 {
-        return Err(unsupported());
-    }
-    let ends = end_sections(mesh, loops, options.reverse);
+    let ends = match loops.len() {
+        2 => end_sections(mesh, loops, options.reverse),
+        0 | 1 => far_ends(mesh, topology, loops, options.reverse).ok_or_else(unsupported)?,
+        _ => return Err(unsupported()),
+    };
     let sections = sections(mesh, topology, &ends);
     // The front reaches every vertex on a face exactly when the mesh is one component.
     let on_faces = (0..mesh.vertex_count() as u32).filter(|&v| topology.is_used(VertexId(v)));

@@ -6,6 +6,8 @@
 //! 1. [`external_vertices`]: the vertices of edges that bound one triangle, by boundary loop.
 //! 2. [`end_sections`]: those split in two by single-linkage hierarchical clustering, the
 //!    inlet (moving section) and the outlet (reference section).
+//!    A closed or blind-ended tube (no or one boundary loop) gets its ends from [`far_ends`]
+//!    instead: the far ends of the vertex graph.
 //! 3. [`sections`]: the moving section advanced as a breadth-first front until the mesh is
 //!    used up, into [`Sections`].
 //! 4. [`centroid_centerline`]: the sections' centroids, in order, form the [`Centerline`].
@@ -46,6 +48,7 @@ mod clustering;
 mod error;
 mod external;
 mod extract;
+mod far_ends;
 mod inscribed;
 mod planar;
 mod plane_cut;
@@ -59,6 +62,7 @@ pub use clustering::{end_sections, EndSections};
 pub use error::CenterlineError;
 pub use external::external_vertices;
 pub use extract::{extract, extract_with_topology, Options};
+pub use far_ends::far_ends;
 pub use planar::planar_centerline;
 pub use plane_cut::{cross_section, CrossSection, Plane};
 pub use sections::{sections, Sections};

@@ -113,19 +113,20 @@ fn missing_file_is_bad_input() {
 }
 
 #[test]
-fn closed_mesh_is_rejected_with_its_counts() {
-    // A tetrahedron: closed, no boundary loop.
-    let path = scratch("tet.obj");
+fn three_ended_mesh_is_rejected_with_its_counts() {
+    // Three separate triangles: three boundary loops (branching is not extracted yet).
+    let path = scratch("three.obj");
     std::fs::write(
         &path,
-        "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 2 3 4\nf 3 1 4\n",
+        "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 5 0 0\nv 6 0 0\nv 5 1 0\nv 9 0 0\nv 9 1 0\nv 8 0 0\n\
+         f 1 2 3\nf 4 5 6\nf 7 8 9\n",
     )
     .unwrap();
-    let out_path = scratch("tet.csv");
+    let out_path = scratch("three.csv");
     let out = lumen(&["extract", path.to_str().unwrap(), "-o", out_path.to_str().unwrap()]);
     assert_eq!(out.status.code(), Some(2));
     let err = String::from_utf8_lossy(&out.stderr);
-    assert!(err.contains("1 component(s) and 0 boundary loop(s)"), "{err}");
+    assert!(err.contains("3 component(s) and 3 boundary loop(s)"), "{err}");
     assert!(!out_path.exists(), "no output on failure");
 }
 

@@ -1,0 +1,70 @@
+//! The ends of a tube with fewer than two boundary loops: a closed (watertight) surface, or a
+//! blind-ended tube with one open end.
+
+use lumen_mesh::{Csr, Mesh, Topology, VertexId};
+
+use crate::EndSections;
+
+/// The two ends of a closed surface, or the far end of a blind-ended one, from breadth-first
+/// hop counts: the vertex farthest from the boundary loop (one loop), or the two ends of an
+/// approximate diameter (none: the vertex farthest from an arbitrary one, then the vertex
+/// farthest from that). On a tube the farthest vertices are at the tips of its ends, and
+/// hop counts follow length closely enough to find them. `None` when the surface has no
+/// vertex on a face, or its ends are fewer than two edges apart.
+pub fn far_ends(
+    mesh: &Mesh,
+    topology: &Topology,
+    loops: &Csr<VertexId>,
+    reverse: bool,
+) -> Option<EndSections> {
+    let (inlet, outlet) = match loops.len() {
+        1 => {
+            let lp = loops.group(0).to_vec();
+            let (far, hops) = farthest(mesh, topology, &lp)?;
+            (hops >= MIN_HOPS).then_some((lp, vec![far]))?
+        }
+        _ => {
+            let any =
+                (0..mesh.vertex_count() as u32).map(VertexId).find(|&v| topology.is_used(v))?;
+            let (a, _) = farthest(mesh, topology, &[any])?;
+            let (b, hops) = farthest(mesh, topology, &[a])?;
+            (hops >= MIN_HOPS).then_some((vec![a], vec![b]))?
+        }
+    };
+    Some(if reverse {
+        EndSections { inlet: outlet, outlet: inlet }
+    } else {
+        EndSections { inlet, outlet }
+    })
+}
+
+/// Fewest edges from one end to the other for a surface to be a tube at all (a triangle, a
+/// tetrahedron are not).
+const MIN_HOPS: usize = 2;
+
+/// The vertex a breadth-first search from `from` reaches last (the lowest-numbered of the
+/// last layer, so the result does not depend on the order of `from`), and its hop count.
+fn farthest(mesh: &Mesh, topology: &Topology, from: &[VertexId]) -> Option<(VertexId, usize)> {
+    let mut seen = vec![false; mesh.vertex_count()];
+    let mut layer: Vec<VertexId> = Vec::new();
+    for &v in from {
+        if !std::mem::replace(&mut seen[v.idx()], true) {
+            layer.push(v);
+        }
+    }
+    for hops in 0.. {
+        let mut next = Vec::new();
+        for &v in &layer {
+            topology.for_each_neighbour(v, |w| {
+                if !std::mem::replace(&mut seen[w.idx()], true) {
+                    next.push(w);
+                }
+            });
+        }
+        if next.is_empty() {
+            return layer.iter().copied().min().map(|v| (v, hops));
+        }
+        layer = next;
+    }
+    unreachable!("a search over finitely many vertices ends")
+}
