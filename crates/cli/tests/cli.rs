@@ -32,7 +32,7 @@ fn extract_writes_csv_from_inlet_to_outlet() {
     assert!(String::from_utf8_lossy(&out.stdout).contains(csv.to_str().unwrap()));
     let text = std::fs::read_to_string(&csv).unwrap();
     let mut lines = text.lines();
-    assert_eq!(lines.next(), Some("x,y,z,radius,arc_length,section_radius,tx,ty,tz"));
+    assert_eq!(lines.next(), Some("x,y,z,radius,arc_length,section_radius,tx,ty,tz,branch,parent"));
     let rows: Vec<Vec<f64>> =
         lines.map(|l| l.split(',').map(|v| v.parse().unwrap()).collect()).collect();
     assert!(rows.len() > 50, "{} rows", rows.len());
@@ -113,8 +113,8 @@ fn missing_file_is_bad_input() {
 }
 
 #[test]
-fn three_ended_mesh_is_rejected_with_its_counts() {
-    // Three separate triangles: three boundary loops (branching is not extracted yet).
+fn a_piece_that_is_no_tube_is_named_in_the_error() {
+    // Three separate triangles: three pieces, none of them a tube.
     let path = scratch("three.obj");
     std::fs::write(
         &path,
@@ -126,7 +126,8 @@ fn three_ended_mesh_is_rejected_with_its_counts() {
     let out = lumen(&["extract", path.to_str().unwrap(), "-o", out_path.to_str().unwrap()]);
     assert_eq!(out.status.code(), Some(2));
     let err = String::from_utf8_lossy(&out.stderr);
-    assert!(err.contains("3 component(s) and 3 boundary loop(s)"), "{err}");
+    assert!(err.contains("piece 1 of 3 (1 triangles)"), "{err}");
+    assert!(err.contains("1 component(s) and 1 boundary loop(s)"), "{err}");
     assert!(!out_path.exists(), "no output on failure");
 }
 
@@ -160,4 +161,48 @@ fn closed_stdout_is_not_a_panic() {
     let out = child.wait_with_output().unwrap();
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(!stderr.contains("panicked"), "{stderr}");
+}
+
+#[test]
+fn each_piece_gets_its_own_centerline_and_tiny_ones_are_counted() {
+    // Two helices of different sizes and a stray triangle, in one file.
+    let (small, big) = (scratch("piece_small.ply"), scratch("piece_big.ply"));
+    for (path, n) in [(&small, "3000"), (&big, "6000")] {
+        let out = lumen(&["synth", "helix", "--triangles", n, "-o", path.to_str().unwrap(), "-q"]);
+        assert!(out.status.success());
+    }
+    let (a, b) = (lumen_io::read_mesh(&small).unwrap(), lumen_io::read_mesh(&big).unwrap());
+    let mut positions = a.positions.clone();
+    positions.extend(b.positions.iter().map(|p| [p[0] + 200.0, p[1], p[2]]));
+    let offset = a.vertex_count() as u32;
+    let mut triangles = a.triangles.clone();
+    triangles.extend(b.triangles.iter().map(|t| t.map(|v| v + offset)));
+    let stray = positions.len() as u32;
+    positions.extend([[-500.0, 0.0, 0.0], [-499.0, 0.0, 0.0], [-500.0, 1.0, 0.0]]);
+    triangles.push([stray, stray + 1, stray + 2]);
+    let both = scratch("pieces.ply");
+    lumen_io::write_mesh(&both, &lumen_mesh::Mesh::new(positions, triangles).unwrap()).unwrap();
+    let csv = scratch("pieces.csv");
+    let out = lumen(&["extract", both.to_str().unwrap(), "-o", csv.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        stdout.contains("2 centerlines of 3 pieces") && stdout.contains("1 tiny skipped"),
+        "{stdout}"
+    );
+    let rows: Vec<Vec<f64>> = std::fs::read_to_string(&csv)
+        .unwrap()
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+        .collect();
+    // Largest first: branch 0 is the shifted, bigger helix.
+    assert!(rows.iter().all(|r| r[10] == -1.0));
+    assert!(rows.iter().filter(|r| r[9] == 0.0).all(|r| r[0] > 150.0));
+    assert!(rows.iter().filter(|r| r[9] == 1.0).all(|r| r[0] < 50.0));
+    assert_eq!(rows.iter().filter(|r| r[9] > 1.0).count(), 0);
+    let out = lumen(&["extract", both.to_str().unwrap(), "-o", csv.to_str().unwrap(), "--largest"]);
+    assert!(out.status.success());
+    let text = std::fs::read_to_string(&csv).unwrap();
+    assert!(text.lines().skip(1).all(|l| l.ends_with(",0,-1")));
 }

@@ -48,5 +48,8 @@ pub use atomic::write_atomic;
 pub use error::IoError;
 pub use mmap::FileBytes;
 pub use read::{read_mesh, read_mesh_bytes, Format};
-pub use write_centerline::{write_centerline, write_centerline_to, CenterlineFormat, InputCounts};
+pub use write_centerline::{
+    write_centerline, write_centerline_to, write_centerlines, write_centerlines_to,
+    CenterlineFormat, InputCounts,
+};
 pub use write_mesh::{write_mesh, write_mesh_to, MeshEncoding};

@@ -12,13 +12,17 @@ use crate::IoError;
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 #[non_exhaustive]
 pub enum CenterlineFormat {
-    /// `x,y,z,radius,arc_length,section_radius,tx,ty,tz`, one row per point from inlet to
-    /// outlet (the first five columns never change; later ones are only ever appended).
+    /// `x,y,z,radius,arc_length,section_radius,tx,ty,tz,branch,parent`, one row per point
+    /// from inlet to outlet, branch after branch (the first five columns never change; later
+    /// ones are only ever appended). `parent` is the branch a branch leaves from, -1 for a
+    /// root: a single tube is branch 0 with parent -1, and so is each piece of a mesh in
+    /// several pieces.
     Csv,
-    /// ASCII PLY: `double x y z radius section_radius` vertices and an `edge` element
-    /// joining neighbours.
+    /// ASCII PLY: `double x y z radius section_radius` and `int branch` vertices, and an
+    /// `edge` element joining neighbours within a branch.
     Ply,
-    /// JSON: `points`, `radii`, `section_radii`, `arc_length`, `tangents` and a `summary`.
+    /// JSON: the first branch's `points`, `radii`, `section_radii`, `arc_length`,
+    /// `tangents`; `branches`, each with those and its `parent`; and a `summary`.
     Json,
 }
 
@@ -44,9 +48,19 @@ pub struct InputCounts {
 
 /// Writes a centerline to `path` atomically, in the format its extension names.
 pub fn write_centerline(path: &Path, cl: &Centerline, input: &InputCounts) -> Result<(), IoError> {
+    write_centerlines(path, std::slice::from_ref(cl), input)
+}
+
+/// Writes centerlines, one branch each, all roots (the pieces of a mesh in several pieces),
+/// to `path` atomically, in the format its extension names.
+pub fn write_centerlines(
+    path: &Path,
+    branches: &[Centerline],
+    input: &InputCounts,
+) -> Result<(), IoError> {
     let format = CenterlineFormat::from_path(path)
         .ok_or_else(|| IoError::UnknownFormat { path: path.into() })?;
-    write_atomic(path, |w| write_centerline_to(w, format, cl, input))
+    write_atomic(path, |w| write_centerlines_to(w, format, branches, input))
 }
 
 /// Writes a centerline to any writer.
@@ -56,62 +70,93 @@ pub fn write_centerline_to(
     cl: &Centerline,
     input: &InputCounts,
 ) -> io::Result<()> {
-    let n = cl.points.len();
-    let lengths = [cl.radii.len(), cl.section_radii.len(), cl.arc_length.len(), cl.tangents.len()];
-    if lengths.iter().any(|&l| l != n) {
-        let message = "centerline buffers differ in length";
-        return Err(io::Error::new(io::ErrorKind::InvalidInput, message));
+    write_centerlines_to(w, format, std::slice::from_ref(cl), input)
+}
+
+/// Writes centerlines (branches, all roots) to any writer.
+pub fn write_centerlines_to(
+    w: &mut dyn Write,
+    format: CenterlineFormat,
+    branches: &[Centerline],
+    input: &InputCounts,
+) -> io::Result<()> {
+    for cl in branches {
+        let n = cl.points.len();
+        let lengths =
+            [cl.radii.len(), cl.section_radii.len(), cl.arc_length.len(), cl.tangents.len()];
+        if lengths.iter().any(|&l| l != n) {
+            let message = "centerline buffers differ in length";
+            return Err(io::Error::new(io::ErrorKind::InvalidInput, message));
+        }
     }
     match format {
-        CenterlineFormat::Csv => csv(w, cl),
-        CenterlineFormat::Ply => ply(w, cl),
-        CenterlineFormat::Json => json(w, cl, input),
+        CenterlineFormat::Csv => csv(w, branches),
+        CenterlineFormat::Ply => ply(w, branches),
+        CenterlineFormat::Json => json(w, branches, input),
     }
 }
 
-fn csv(w: &mut dyn Write, cl: &Centerline) -> io::Result<()> {
-    writeln!(w, "x,y,z,radius,arc_length,section_radius,tx,ty,tz")?;
-    for i in 0..cl.len() {
-        let ([x, y, z], [tx, ty, tz]) = (cl.points[i], cl.tangents[i]);
-        let (r, s, q) = (cl.radii[i], cl.arc_length[i], cl.section_radii[i]);
-        writeln!(w, "{x},{y},{z},{r},{s},{q},{tx},{ty},{tz}")?;
+/// The parent of every branch written: they are all roots until trees come.
+const ROOT: i64 = -1;
+
+fn csv(w: &mut dyn Write, branches: &[Centerline]) -> io::Result<()> {
+    writeln!(w, "x,y,z,radius,arc_length,section_radius,tx,ty,tz,branch,parent")?;
+    for (b, cl) in branches.iter().enumerate() {
+        for i in 0..cl.len() {
+            let ([x, y, z], [tx, ty, tz]) = (cl.points[i], cl.tangents[i]);
+            let (r, s, q) = (cl.radii[i], cl.arc_length[i], cl.section_radii[i]);
+            writeln!(w, "{x},{y},{z},{r},{s},{q},{tx},{ty},{tz},{b},{ROOT}")?;
+        }
     }
     Ok(())
 }
 
-fn ply(w: &mut dyn Write, cl: &Centerline) -> io::Result<()> {
-    let n = cl.points.len();
+fn ply(w: &mut dyn Write, branches: &[Centerline]) -> io::Result<()> {
+    let n: usize = branches.iter().map(|cl| cl.len()).sum();
+    let edges: usize = branches.iter().map(|cl| cl.len().saturating_sub(1)).sum();
+    let method = branches.first().map_or("none", |cl| cl.method.name());
     write!(
         w,
-        "ply\nformat ascii 1.0\ncomment lumen centerline, method {}\nelement vertex {n}\n\
+        "ply\nformat ascii 1.0\ncomment lumen centerline, method {method}\nelement vertex {n}\n\
 property double x\nproperty double y\nproperty double z\nproperty double radius\n\
-property double section_radius\n\
-element edge {}\nproperty int vertex1\nproperty int vertex2\nend_header\n",
-        cl.method,
-        n.saturating_sub(1)
+property double section_radius\nproperty int branch\n\
+element edge {edges}\nproperty int vertex1\nproperty int vertex2\nend_header\n",
     )?;
-    for (([x, y, z], r), q) in cl.points.iter().zip(&cl.radii).zip(&cl.section_radii) {
-        writeln!(w, "{x} {y} {z} {r} {q}")?;
+    for (b, cl) in branches.iter().enumerate() {
+        for (([x, y, z], r), q) in cl.points.iter().zip(&cl.radii).zip(&cl.section_radii) {
+            writeln!(w, "{x} {y} {z} {r} {q} {b}")?;
+        }
     }
-    for i in 1..n {
-        writeln!(w, "{} {i}", i - 1)?;
+    let mut first = 0;
+    for cl in branches {
+        for i in first + 1..first + cl.len() {
+            writeln!(w, "{} {i}", i - 1)?;
+        }
+        first += cl.len();
     }
     Ok(())
 }
 
-fn json(w: &mut dyn Write, cl: &Centerline, input: &InputCounts) -> io::Result<()> {
-    let value = serde_json::json!({
-        "points": cl.points,
-        "radii": cl.radii,
-        "section_radii": cl.section_radii,
-        "arc_length": cl.arc_length,
-        "tangents": cl.tangents,
-        "summary": {
-            "length": cl.length(),
-            "point_count": cl.len(),
-            "method": cl.method.name(),
-            "input": { "vertices": input.vertices, "triangles": input.triangles },
-        },
+fn json(w: &mut dyn Write, branches: &[Centerline], input: &InputCounts) -> io::Result<()> {
+    let arrays = |cl: &Centerline| {
+        serde_json::json!({
+            "points": cl.points,
+            "radii": cl.radii,
+            "section_radii": cl.section_radii,
+            "arc_length": cl.arc_length,
+            "tangents": cl.tangents,
+            "parent": ROOT,
+        })
+    };
+    let mut value = branches.first().map_or(serde_json::json!({}), arrays);
+    value.as_object_mut().expect("an object").remove("parent");
+    value["branches"] = branches.iter().map(arrays).collect();
+    value["summary"] = serde_json::json!({
+        "length": branches.iter().map(Centerline::length).sum::<f64>(),
+        "point_count": branches.iter().map(Centerline::len).sum::<usize>(),
+        "branch_count": branches.len(),
+        "method": branches.first().map_or("none", |cl| cl.method.name()),
+        "input": { "vertices": input.vertices, "triangles": input.triangles },
     });
     serde_json::to_writer_pretty(&mut *w, &value)?;
     writeln!(w)

@@ -8,8 +8,8 @@ use std::path::{Path, PathBuf};
 
 use lumen_centerline::{Centerline, Method};
 use lumen_io::{
-    read_mesh, read_mesh_bytes, write_centerline, write_centerline_to, write_mesh, write_mesh_to,
-    CenterlineFormat, Format, InputCounts, IoError, MeshEncoding,
+    read_mesh, read_mesh_bytes, write_centerline, write_centerline_to, write_centerlines_to,
+    write_mesh, write_mesh_to, CenterlineFormat, Format, InputCounts, IoError, MeshEncoding,
 };
 use lumen_mesh::Mesh;
 use proptest::prelude::*;
@@ -731,10 +731,35 @@ fn to_string(format: CenterlineFormat, cl: &Centerline) -> String {
 fn centerline_csv() {
     let csv = to_string(CenterlineFormat::Csv, &centerline());
     let lines: Vec<&str> = csv.lines().collect();
-    assert_eq!(lines[0], "x,y,z,radius,arc_length,section_radius,tx,ty,tz");
+    assert_eq!(lines[0], "x,y,z,radius,arc_length,section_radius,tx,ty,tz,branch,parent");
     assert_eq!(lines.len(), 6);
-    assert_eq!(lines[1], "0,0,0,1,0,1,0,0,1");
-    assert_eq!(lines[5], "0,0,2,1,2,1,0,0,1");
+    assert_eq!(lines[1], "0,0,0,1,0,1,0,0,1,0,-1");
+    assert_eq!(lines[5], "0,0,2,1,2,1,0,0,1,0,-1");
+}
+
+#[test]
+fn several_centerlines_are_branches_with_root_parents() {
+    let (a, b) = (centerline(), centerline());
+    let mut csv = Vec::new();
+    let input = InputCounts::default();
+    write_centerlines_to(&mut csv, CenterlineFormat::Csv, &[a.clone(), b.clone()], &input).unwrap();
+    let csv = String::from_utf8(csv).unwrap();
+    let branches: Vec<&str> = csv.lines().skip(1).map(|l| l.rsplit(',').nth(1).unwrap()).collect();
+    assert_eq!(branches, ["0", "0", "0", "0", "0", "1", "1", "1", "1", "1"]);
+    assert!(csv.lines().skip(1).all(|l| l.ends_with(",-1")));
+    let mut ply = Vec::new();
+    write_centerlines_to(&mut ply, CenterlineFormat::Ply, &[a.clone(), b.clone()], &input).unwrap();
+    let ply = String::from_utf8(ply).unwrap();
+    // Eight edges: four within each branch, none across.
+    assert!(ply.contains("element vertex 10") && ply.contains("element edge 8"), "{ply}");
+    assert!(!ply.lines().any(|l| l == "4 5"));
+    let mut json = Vec::new();
+    write_centerlines_to(&mut json, CenterlineFormat::Json, &[a, b], &input).unwrap();
+    let json: serde_json::Value = serde_json::from_slice(&json).unwrap();
+    assert_eq!(json["branches"].as_array().unwrap().len(), 2);
+    assert_eq!(json["branches"][1]["parent"], -1);
+    assert_eq!(json["summary"]["branch_count"], 2);
+    assert_eq!(json["summary"]["point_count"], 10);
 }
 
 #[test]
@@ -755,7 +780,7 @@ fn centerline_json_has_points_radii_and_summary() {
 #[test]
 fn centerline_ply_reads_back_as_points_with_edges() {
     let ply = to_string(CenterlineFormat::Ply, &centerline());
-    assert!(ply.contains("property double section_radius\nelement edge 4\n"), "{ply}");
+    assert!(ply.contains("property int branch\nelement edge 4\n"), "{ply}");
     assert!(ply.ends_with("2 3\n3 4\n"));
     let m = read_mesh_bytes(ply.as_bytes(), Format::Ply).unwrap();
     assert_eq!(m.positions.len(), 5);

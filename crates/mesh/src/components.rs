@@ -38,6 +38,34 @@ impl Components {
     pub fn labels(&self) -> &[u32] {
         &self.labels
     }
+
+    /// Each component of `mesh` (the mesh these labels were built from) as a mesh of its
+    /// own, largest (most faces) first, ties by label; vertices and faces keep their order.
+    pub fn pieces(&self, mesh: &Mesh) -> Vec<Mesh> {
+        let n = self.count();
+        let mut faces: Vec<Vec<[u32; 3]>> = vec![Vec::new(); n];
+        for t in &mesh.triangles {
+            faces[self.labels[t[0] as usize] as usize].push(*t);
+        }
+        // Each vertex's index within its piece.
+        let mut local = vec![u32::MAX; mesh.vertex_count()];
+        let mut positions: Vec<Vec<[f32; 3]>> = vec![Vec::new(); n];
+        for (v, &c) in self.labels.iter().enumerate() {
+            if c != u32::MAX {
+                local[v] = positions[c as usize].len() as u32;
+                positions[c as usize].push(mesh.positions[v]);
+            }
+        }
+        let mut order: Vec<usize> = (0..n).collect();
+        order.sort_by_key(|&c| (std::cmp::Reverse(faces[c].len()), c));
+        order
+            .into_iter()
+            .map(|c| Mesh {
+                positions: std::mem::take(&mut positions[c]),
+                triangles: faces[c].iter().map(|t| t.map(|v| local[v as usize])).collect(),
+            })
+            .collect()
+    }
 }
 
 fn vertex_components(mesh: &Mesh) -> (Vec<u32>, u32) {

@@ -4,9 +4,9 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use anyhow::{Context, Result};
-use lumen_centerline::{extract_with_topology, CenterlineError, Method, Options};
-use lumen_io::{read_mesh, write_centerline, InputCounts};
-use lumen_mesh::{repair, RepairOptions, RepairReport, Topology};
+use lumen_centerline::{extract, extract_with_topology, CenterlineError, Method, Options};
+use lumen_io::{read_mesh, write_centerlines, InputCounts};
+use lumen_mesh::{repair, Components, RepairOptions, RepairReport, Topology};
 
 use crate::exit::BadInput;
 use crate::progress::Progress;
@@ -42,6 +42,10 @@ pub struct Args {
     /// duplicates only].
     #[arg(long, value_name = "D", requires = "repair")]
     weld_tolerance: Option<f32>,
+    /// Of a mesh in several pieces, extract only the largest (by default each piece over 1%
+    /// of the largest one's triangles gets its own centerline, largest first).
+    #[arg(long)]
+    largest: bool,
     /// Print nothing on success.
     #[arg(short, long)]
     quiet: bool,
@@ -86,25 +90,54 @@ pub fn run(args: Args) -> Result<()> {
     let topology = Topology::build(&mesh)
         .map_err(CenterlineError::from)
         .with_context(|| format!("extracting {}", args.mesh.display()))?;
-    let mut centerline = extract_with_topology(&mesh, &topology, &options)
-        .with_context(|| format!("extracting {}", args.mesh.display()))?;
+    // One tube is the common case: components are only counted when it is not one (or only
+    // the largest is wanted).
+    let context = || format!("extracting {}", args.mesh.display());
+    let split = || -> Result<_> {
+        let (cls, pieces) = extract_pieces(&mesh, &options, args.largest).with_context(context)?;
+        Ok((cls, Some(pieces)))
+    };
+    let single = || extract_with_topology(&mesh, &topology, &options);
+    let (mut centerlines, pieces) = if args.largest && Components::build(&mesh).count() > 1 {
+        split()?
+    } else {
+        match single() {
+            Ok(cl) => (vec![cl], None),
+            Err(CenterlineError::UnsupportedTopology { components, .. }) if components > 1 => {
+                split()?
+            }
+            Err(e) => return Err(anyhow::Error::from(e).context(context())),
+        }
+    };
     if let Some(step) = args.step {
-        centerline = centerline.resampled(step)?;
+        for cl in &mut centerlines {
+            *cl = cl.resampled(step)?;
+        }
     }
     progress.stage(format!("writing {}", output.display()));
-    write_centerline(&output, &centerline, &input)
+    write_centerlines(&output, &centerlines, &input)
         .with_context(|| format!("writing {}", output.display()))?;
     drop(progress);
     if let (Some(note), false) = (repaired_note, args.quiet) {
         eprintln!("{note}");
     }
     if !args.quiet {
+        let what = match &pieces {
+            None => format!("{} points", centerlines[0].len()),
+            Some(p) => format!(
+                "{} centerlines of {} pieces ({} points; pieces of {} triangles; {} tiny skipped)",
+                centerlines.len(),
+                p.sizes.len() + p.tiny,
+                centerlines.iter().map(|c| c.len()).sum::<usize>(),
+                p.sizes.iter().map(|s| s.to_string()).collect::<Vec<_>>().join(", "),
+                p.tiny
+            ),
+        };
         println!(
-            "{}: {} points, length {:.3}, method {}, in {:.0} ms -> {}",
+            "{}: {what}, length {:.3}, method {}, in {:.0} ms -> {}",
             args.mesh.display(),
-            centerline.len(),
-            centerline.length(),
-            centerline.method,
+            centerlines.iter().map(|c| c.length()).sum::<f64>(),
+            args.method,
             start.elapsed().as_secs_f64() * 1e3,
             output.display()
         );
@@ -113,6 +146,41 @@ pub fn run(args: Args) -> Result<()> {
     // at a time would only cost time the kernel spends again when it reclaims the process.
     std::mem::forget((mesh, topology));
     Ok(())
+}
+
+/// A piece under this fraction of the largest one's triangles is skipped (and counted).
+const TINY: f64 = 0.01;
+
+/// What became of a mesh's pieces: the triangle counts of those extracted, largest first,
+/// and how many were skipped as tiny.
+struct Pieces {
+    sizes: Vec<usize>,
+    tiny: usize,
+}
+
+/// Each piece over the tiny threshold (only the largest with `largest`) extracted on its own.
+fn extract_pieces(
+    mesh: &lumen_mesh::Mesh,
+    options: &Options,
+    largest: bool,
+) -> Result<(Vec<lumen_centerline::Centerline>, Pieces)> {
+    let mut pieces = Components::build(mesh).pieces(mesh);
+    let biggest = pieces.first().map_or(0, |p| p.face_count());
+    let count = pieces.len();
+    pieces.retain(|p| p.face_count() as f64 >= TINY * biggest as f64);
+    let tiny = count - pieces.len();
+    if largest {
+        pieces.truncate(1);
+    }
+    let mut centerlines = Vec::with_capacity(pieces.len());
+    for (i, piece) in pieces.iter().enumerate() {
+        let cl = extract(piece, options).with_context(|| {
+            format!("piece {} of {count} ({} triangles)", i + 1, piece.face_count())
+        })?;
+        centerlines.push(cl);
+    }
+    let sizes = pieces.iter().map(|p| p.face_count()).collect();
+    Ok((centerlines, Pieces { sizes, tiny }))
 }
 
 /// What a repair changed, in one line.
