@@ -32,7 +32,7 @@ fuzz_target!(|data: &[u8]| {
     }
     let Some((lo, hi)) = mesh.bounding_box() else { return };
     for method in [Method::Paper, Method::Planar] {
-        let Ok(cl) = extract_with_topology(&mesh, &topology, &Options { method, reverse: false })
+        let Ok(cl) = extract_with_topology(&mesh, &topology, &Options { method, ..Options::default() })
         else {
             continue;
         };

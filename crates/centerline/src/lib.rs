@@ -61,7 +61,7 @@ pub use centroids::centroid_centerline;
 pub use clustering::{end_sections, EndSections};
 pub use error::CenterlineError;
 pub use external::external_vertices;
-pub use extract::{extract, extract_with_topology, Options};
+pub use extract::{extract, extract_with_topology, Inlet, Options};
 pub use far_ends::far_ends;
 pub use planar::planar_centerline;
 pub use plane_cut::{cross_section, CrossSection, Plane};

@@ -21,7 +21,7 @@ fn finding(name: &str) -> Mesh {
 fn assert_invariants(mesh: &Mesh, name: &str) {
     let (lo, hi) = mesh.bounding_box().unwrap();
     for method in [Method::Paper, Method::Planar] {
-        let Ok(cl) = extract(mesh, &Options { method, reverse: false }) else { continue };
+        let Ok(cl) = extract(mesh, &Options { method, ..Options::default() }) else { continue };
         for p in &cl.points {
             for k in 0..3 {
                 let slack = 1e-3 * (1.0 + (hi[k] - lo[k]) as f64);
@@ -72,6 +72,6 @@ fn boundary_loops_through_bowtie_vertices_give_each_vertex_one_section() {
 fn a_spike_on_the_wall_still_gives_a_centerline() {
     let mesh = finding("spike_on_wall");
     for method in [Method::Paper, Method::Planar] {
-        extract(&mesh, &Options { method, reverse: false }).unwrap();
+        extract(&mesh, &Options { method, ..Options::default() }).unwrap();
     }
 }

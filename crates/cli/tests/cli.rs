@@ -206,3 +206,28 @@ fn each_piece_gets_its_own_centerline_and_tiny_ones_are_counted() {
     let text = std::fs::read_to_string(&csv).unwrap();
     assert!(text.lines().skip(1).all(|l| l.ends_with(",0,-1")));
 }
+
+#[test]
+fn inlet_by_loop_number_or_nearest_point() {
+    let mesh = scratch("inlet_helix.ply");
+    synth_helix(&mesh, false);
+    let first_row = |args: &[&str]| -> Vec<f64> {
+        let csv = scratch("inlet.csv");
+        let mut all = vec!["extract", mesh.to_str().unwrap(), "-o", csv.to_str().unwrap()];
+        all.extend_from_slice(args);
+        let out = lumen(&all);
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        let text = std::fs::read_to_string(&csv).unwrap();
+        text.lines().nth(1).unwrap().split(',').map(|x| x.parse().unwrap()).collect()
+    };
+    // The helix starts at (25, 0, 0) and rises to z = 2 turns x 2π x 12 = 150.8.
+    let (zero, one) = (first_row(&["--inlet", "0"]), first_row(&["--inlet", "1"]));
+    assert!((zero[2] - one[2]).abs() > 100.0, "{zero:?} {one:?}");
+    let top = first_row(&["--inlet", "25,0,150"]);
+    assert!(top[2] > 100.0, "{top:?}");
+    let bottom = first_row(&["--inlet", "25, 0, 0"]);
+    assert!(bottom[2].abs() < 1.0, "{bottom:?}");
+    let out = lumen(&["extract", mesh.to_str().unwrap(), "--inlet", "5", "-o", "/tmp/x.csv"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("no such boundary loop"));
+}

@@ -128,3 +128,60 @@ fn point_triangle_distance(p: DVec3, t: &[DVec3; 3]) -> f64 {
     };
     p.distance(closest)
 }
+
+/// The authors' midline of a GCA surface (`{n, points, ...}`, points flat or as triples).
+fn midline(name: &str) -> Option<Vec<DVec3>> {
+    let path = real(&format!("reference_centerlines/{name}"))?;
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(path).ok()?).ok()?;
+    let flat: Vec<f64> = json["points"]
+        .as_array()?
+        .iter()
+        .flat_map(|p| match p.as_array() {
+            Some(xyz) => xyz.iter().filter_map(|c| c.as_f64()).collect::<Vec<_>>(),
+            None => p.as_f64().into_iter().collect(),
+        })
+        .collect();
+    Some(flat.chunks_exact(3).map(|c| DVec3::new(c[0], c[1], c[2])).collect())
+}
+
+fn polyline_length(points: &[DVec3]) -> f64 {
+    points.windows(2).map(|w| w[0].distance(w[1])).sum()
+}
+
+/// Closed surfaces: the ends are found on the mesh alone, end to end along the authors'
+/// midline; the large intestine's handle is reported and does not stop it.
+#[test]
+fn closed_intestines_run_between_the_midlines_ends() {
+    for (surface, path, handle) in [
+        ("gca00090_small_intestine_20k.ply", "gca00090_small_intestine_path.jsn", false),
+        ("gca00090_large_intestine_20k.ply", "gca00090_large_intestine_path.jsn", true),
+    ] {
+        let (Some(mesh_path), Some(reference)) = (real(surface), midline(path)) else { return };
+        let csv =
+            std::env::temp_dir().join(format!("lumen-real-{}-{surface}.csv", std::process::id()));
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_lumen"))
+            .args(["extract", mesh_path.to_str().unwrap(), "-o", csv.to_str().unwrap()])
+            .output()
+            .unwrap();
+        assert!(out.status.success(), "{surface}: {}", String::from_utf8_lossy(&out.stderr));
+        let warned = String::from_utf8_lossy(&out.stderr).contains("1 handle(s)");
+        assert_eq!(warned, handle, "{surface}: {}", String::from_utf8_lossy(&out.stderr));
+        let points: Vec<DVec3> = std::fs::read_to_string(&csv)
+            .unwrap()
+            .lines()
+            .skip(1)
+            .map(|l| {
+                let v: Vec<f64> = l.split(',').take(3).map(|x| x.parse().unwrap()).collect();
+                DVec3::new(v[0], v[1], v[2])
+            })
+            .collect();
+        // Its two ends at the midline's two ends (within 2 cm), its length within 15%.
+        let (a, b) = (reference[0], *reference.last().unwrap());
+        let (p, q) = (points[0], *points.last().unwrap());
+        let ends = (p.distance(a).max(q.distance(b))).min(p.distance(b).max(q.distance(a)));
+        assert!(ends < 20.0, "{surface}: ends {ends} mm from the midline's");
+        let ratio = polyline_length(&points) / polyline_length(&reference);
+        assert!((0.85..1.15).contains(&ratio), "{surface}: length ratio {ratio}");
+    }
+}

@@ -4,7 +4,7 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use anyhow::{Context, Result};
-use lumen_centerline::{extract, extract_with_topology, CenterlineError, Method, Options};
+use lumen_centerline::{extract, extract_with_topology, CenterlineError, Inlet, Method, Options};
 use lumen_io::{read_mesh, write_centerlines, InputCounts};
 use lumen_mesh::{repair, Components, RepairOptions, RepairReport, Topology};
 
@@ -33,6 +33,10 @@ pub struct Args {
     /// Swap inlet and outlet (by default the inlet is the larger boundary loop).
     #[arg(long)]
     reverse: bool,
+    /// Start from boundary loop N (numbered as `lumen info` lists them), or from the end
+    /// nearest the point X,Y,Z.
+    #[arg(long, value_name = "N|X,Y,Z", value_parser = parse_inlet)]
+    inlet: Option<Inlet>,
     /// Repair what is safe to repair first: weld vertices (see --weld-tolerance), drop
     /// degenerate and duplicated faces and components under 1% of the largest one's faces;
     /// what changed is printed on stderr.
@@ -49,6 +53,21 @@ pub struct Args {
     /// Print nothing on success.
     #[arg(short, long)]
     quiet: bool,
+}
+
+fn parse_inlet(s: &str) -> Result<Inlet, String> {
+    let parts: Vec<&str> = s.split(',').map(str::trim).collect();
+    match parts[..] {
+        [n] => n.parse().map(Inlet::Loop).map_err(|_| format!("`{s}`: not a loop number")),
+        [x, y, z] => {
+            let c = [x, y, z].map(|c| c.parse::<f64>().ok().filter(|c| c.is_finite()));
+            match c {
+                [Some(x), Some(y), Some(z)] => Ok(Inlet::Near([x, y, z])),
+                _ => Err(format!("`{s}`: not a point x,y,z")),
+            }
+        }
+        _ => Err(format!("`{s}`: give a loop number N or a point x,y,z")),
+    }
 }
 
 pub fn parse_method(s: &str) -> Result<Method, String> {
@@ -86,7 +105,7 @@ pub fn run(args: Args) -> Result<()> {
         mesh = repaired;
     }
     progress.stage(format!("extracting the centerline of {} triangles", mesh.face_count()));
-    let options = Options { method: args.method, reverse: args.reverse };
+    let options = Options { method: args.method, reverse: args.reverse, inlet: args.inlet };
     let topology = Topology::build(&mesh)
         .map_err(CenterlineError::from)
         .with_context(|| format!("extracting {}", args.mesh.display()))?;
@@ -114,12 +133,24 @@ pub fn run(args: Args) -> Result<()> {
             *cl = cl.resampled(step)?;
         }
     }
+    // A closed colon often has a spurious tunnel where two loops touch; the centerline then
+    // takes one way round it. (Only counted without two open ends: it costs a pass over
+    // the edges.)
+    let handles = (pieces.is_none() && topology.boundary_loops().len() < 2)
+        .then(|| handles(&mesh, &topology))
+        .filter(|&h| h > 0);
     progress.stage(format!("writing {}", output.display()));
     write_centerlines(&output, &centerlines, &input)
         .with_context(|| format!("writing {}", output.display()))?;
     drop(progress);
     if let (Some(note), false) = (repaired_note, args.quiet) {
         eprintln!("{note}");
+    }
+    if let (Some(h), false) = (handles, args.quiet) {
+        eprintln!(
+            "warning: the surface has {h} handle(s) (genus {h}), such as a tunnel where two \
+             parts touch; the centerline takes one way round each (`lumen check` for more)"
+        );
     }
     if !args.quiet {
         let what = match &pieces {
@@ -146,6 +177,16 @@ pub fn run(args: Args) -> Result<()> {
     // at a time would only cost time the kernel spends again when it reclaims the process.
     std::mem::forget((mesh, topology));
     Ok(())
+}
+
+/// Handles of a one-piece surface, from its Euler characteristic V - E + F = 2 - 2g - b.
+fn handles(mesh: &lumen_mesh::Mesh, topology: &Topology) -> usize {
+    let vertices = (0..mesh.vertex_count() as u32)
+        .filter(|&v| topology.is_used(lumen_mesh::VertexId(v)))
+        .count() as i64;
+    let faces = (mesh.face_count() - topology.degenerate_faces().len()) as i64;
+    let euler = vertices - topology.edge_count() as i64 + faces;
+    ((2 - topology.boundary_loops().len() as i64 - euler) / 2).max(0) as usize
 }
 
 /// A piece under this fraction of the largest one's triangles is skipped (and counted).
