@@ -344,7 +344,7 @@ pub fn colon(params: &ColonParams) -> Result<Tube, SynthError> {
             exact_within: g.bend - 2.0 * gap,
         },
         samples,
-        ends: [
+        ends: vec![
             EndPlane {
                 point: c0,
                 normal: d0.normalize(),

@@ -189,17 +189,60 @@ pub fn structured_helix(params: &HelixParams) -> Result<Tube, SynthError> {
 /// Vertices lie on the exact surface to about 1e-3 of the grid spacing (a few tenths of a
 /// percent of the radius at 20k triangles).
 pub fn irregular_helix(params: &HelixParams) -> Result<Tube, SynthError> {
+    irregular(params, [false, false])
+}
+
+/// Which ends of a [`capped_helix`] are closed.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Caps {
+    /// The end at `t = 2π turns` closed, the other open: a blind-ended tube.
+    Blind,
+    /// Both ends closed: a watertight tube.
+    Closed,
+}
+
+/// An [`irregular_helix`] with one or both ends closed by hemispherical caps (the iso-surface
+/// around the helix itself, not extended, so the tube ends in half a sphere of its radius
+/// round each end point). The truth still runs from `t = 0` to `t = 2π turns`; a capped end's
+/// tip lies one radius beyond.
+pub fn capped_helix(params: &HelixParams, caps: Caps) -> Result<Tube, SynthError> {
+    irregular(params, [caps == Caps::Closed, true])
+}
+
+/// The iso-surface tube with the ends `capped` ([start, end]) closed.
+fn irregular(params: &HelixParams, capped: [bool; 2]) -> Result<Tube, SynthError> {
     params.validate()?;
     let (r, t_max, margin) = (params.radius, params.t_max(), params.margin());
-    let helix = Helix { a: params.a, b: params.b, radius: r, t0: -margin, t1: t_max + margin };
+    let (t0, t1) =
+        (if capped[0] { 0.0 } else { -margin }, if capped[1] { t_max } else { t_max + margin });
+    let helix = Helix { a: params.a, b: params.b, radius: r, t0, t1 };
     let samples = (helix.speed_len() / (0.5 * r)).ceil() as usize + 1;
     let gap = helix.speed_len() / (samples - 1) as f64;
     let curvature_radius = (params.a * params.a + params.b * params.b) / params.a;
     let [c0, d0, _] = helix.eval(0.0);
     let [c1, d1, _] = helix.eval(t_max);
     // Each plane acts on the extension, the cap and two radii of tube inside it.
+    let planes = [
+        EndPlane {
+            point: c0,
+            normal: d0.normalize(),
+            t: 0.0,
+            zone: (f64::NEG_INFINITY, margin),
+            radius: r,
+        },
+        EndPlane {
+            point: c1,
+            normal: -d1.normalize(),
+            t: t_max,
+            zone: (t_max - margin, f64::INFINITY),
+            radius: r,
+        },
+    ];
+    let ends = planes.into_iter().zip(capped).filter(|(_, c)| !c).map(|(p, _)| p).collect();
+    // A hemisphere per cap: 2π r².
+    let caps = capped.iter().filter(|&&c| c).count() as f64;
     let spec = TubeSpec {
-        area: TAU * r * params.length(),
+        area: TAU * r * params.length() + caps * TAU * r * r,
         triangles: params.triangles,
         seed: params.seed,
         band: Band {
@@ -211,22 +254,7 @@ pub fn irregular_helix(params: &HelixParams) -> Result<Tube, SynthError> {
             exact_within: curvature_radius - 2.0 * gap,
         },
         samples,
-        ends: [
-            EndPlane {
-                point: c0,
-                normal: d0.normalize(),
-                t: 0.0,
-                zone: (f64::NEG_INFINITY, margin),
-                radius: r,
-            },
-            EndPlane {
-                point: c1,
-                normal: -d1.normalize(),
-                t: t_max,
-                zone: (t_max - margin, f64::INFINITY),
-                radius: r,
-            },
-        ],
+        ends,
     };
     let (mesh, _h) = irregular_tube(&helix, &spec)?;
     Ok(Tube { mesh, truth: params.truth() })

@@ -28,7 +28,7 @@ pub(crate) struct TubeSpec {
     /// Number of curve samples seeding closest-point queries (spacing below `r_min / 2`).
     pub samples: usize,
     /// The two end planes.
-    pub ends: [EndPlane; 2],
+    pub ends: Vec<EndPlane>,
 }
 
 /// The grid spacing and mesh of an irregular tube.

@@ -52,7 +52,7 @@ mod tube;
 
 pub use colon::{colon, ColonParams};
 pub use error::SynthError;
-pub use helix::{irregular_helix, structured_helix, HelixParams};
+pub use helix::{capped_helix, irregular_helix, structured_helix, Caps, HelixParams};
 pub use metrics::{
     centerline_error, circle_fit_xy, pitch_fit, CircleFit, ErrorStats, Errors, PitchFit,
 };

@@ -3,9 +3,10 @@
 
 use std::collections::{HashMap, HashSet};
 
-use lumen_mesh::Mesh;
+use lumen_mesh::{Components, Mesh};
 use lumen_synth::{
-    colon, irregular_helix, structured_helix, ColonParams, HelixParams, Truth, Tube,
+    capped_helix, colon, irregular_helix, structured_helix, Caps, ColonParams, HelixParams, Truth,
+    Tube,
 };
 
 type V3 = [f64; 3];
@@ -390,5 +391,40 @@ fn colon_many_seeds() {
         eprintln!("seed {seed}");
         let tube = colon(&params).unwrap();
         check_tube(&tube, triangles, 0.02 * params.radius);
+    }
+}
+
+/// Capped helices: watertight (no boundary, Euler characteristic 2) or blind (one loop,
+/// Euler 1), manifold, one piece, the vertices on the capsule's surface.
+#[test]
+fn capped_helices_are_closed_or_blind_capsules() {
+    let params = HelixParams { triangles: 10_000, seed: 2, ..HelixParams::default() };
+    for (caps, loops, euler) in [(Caps::Closed, 0, 2), (Caps::Blind, 1, 1)] {
+        let tube = capped_helix(&params, caps).unwrap();
+        let m = &tube.mesh;
+        let topo = lumen_mesh::Topology::build(m).unwrap();
+        assert_eq!(topo.boundary_loops().len(), loops, "{caps:?}");
+        assert!(topo.non_manifold_edges().is_empty());
+        assert_eq!(Components::build(m).count(), 1);
+        let e = m.vertex_count() as i64 - topo.edge_count() as i64 + m.face_count() as i64;
+        assert_eq!(e, euler, "{caps:?}");
+        // Every vertex a radius from the (unextended) helix segment.
+        let truth = &tube.truth.points;
+        for p in &m.positions {
+            let p = p.map(f64::from);
+            let d = truth
+                .windows(2)
+                .map(|w| {
+                    let (a, b) = (w[0], w[1]);
+                    let ab = [b[0] - a[0], b[1] - a[1], b[2] - a[2]];
+                    let ap = [p[0] - a[0], p[1] - a[1], p[2] - a[2]];
+                    let l2 = ab.iter().map(|x| x * x).sum::<f64>();
+                    let t =
+                        (ap.iter().zip(&ab).map(|(x, y)| x * y).sum::<f64>() / l2).clamp(0.0, 1.0);
+                    (0..3).map(|k| (ap[k] - t * ab[k]).powi(2)).sum::<f64>().sqrt()
+                })
+                .fold(f64::INFINITY, f64::min);
+            assert!((d / params.radius - 1.0).abs() < 0.02, "{caps:?}: vertex at {d}");
+        }
     }
 }

@@ -5,7 +5,9 @@ use std::path::PathBuf;
 use anyhow::{Context, Result};
 use clap::Subcommand;
 use lumen_io::write_mesh;
-use lumen_synth::{colon, irregular_helix, structured_helix, ColonParams, HelixParams, Tube};
+use lumen_synth::{
+    capped_helix, colon, irregular_helix, structured_helix, Caps, ColonParams, HelixParams, Tube,
+};
 
 use crate::progress::Progress;
 
@@ -96,6 +98,13 @@ struct HelixArgs {
     /// Seed of the irregular triangulation's grid offset.
     #[arg(long, default_value_t = 1)]
     seed: u64,
+    /// Close both ends with hemispherical caps: a watertight tube (irregular only).
+    #[arg(long, requires = "irregular", conflicts_with = "blind")]
+    closed: bool,
+    /// Close the far end (t = 2π turns) with a hemispherical cap: a blind-ended tube
+    /// (irregular only).
+    #[arg(long, requires = "irregular")]
+    blind: bool,
     #[command(flatten)]
     out: OutputArgs,
 }
@@ -113,8 +122,12 @@ pub fn run(args: Args) -> Result<()> {
             };
             let progress =
                 Progress::start(format!("generating {}", h.out.output.display()), h.out.quiet);
-            let tube =
-                if h.irregular { irregular_helix(&params)? } else { structured_helix(&params)? };
+            let tube = match (h.irregular, h.closed, h.blind) {
+                (false, ..) => structured_helix(&params)?,
+                (true, true, _) => capped_helix(&params, Caps::Closed)?,
+                (true, _, true) => capped_helix(&params, Caps::Blind)?,
+                (true, false, false) => irregular_helix(&params)?,
+            };
             drop(progress);
             write(&tube, &h.out)
         }
