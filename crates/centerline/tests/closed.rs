@@ -4,7 +4,9 @@
 use glam::DVec3;
 use lumen_centerline::{extract, Options};
 use lumen_mesh::Topology;
-use lumen_synth::{capped_helix, centerline_error, Caps, HelixParams, Tube};
+use lumen_synth::{
+    capped_helix, centerline_error, closed_colon, Caps, ColonParams, HelixParams, Tube,
+};
 
 fn helix(caps: Caps) -> (HelixParams, Tube) {
     let params = HelixParams { triangles: 20_000, seed: 3, ..HelixParams::default() };
@@ -50,4 +52,19 @@ fn blind_ended_tube_finds_its_far_end() {
     // It starts at the open end.
     let cl = extract(&tube.mesh, &Options::default()).unwrap();
     assert!(to_ends(cl.points[0], &tube)[0] < 0.1 * params.radius);
+}
+
+/// The closed colon-like tube at 100k triangles: the caps' tips found, and the colon limits
+/// of the accuracy issue in the core.
+#[test]
+fn closed_colon_is_extracted_end_to_end() {
+    let params = ColonParams { triangles: 100_000, seed: 1, ..ColonParams::default() };
+    let tube = closed_colon(&params).unwrap();
+    assert!(Topology::build(&tube.mesh).unwrap().boundary_loops().is_empty());
+    let cl = extract(&tube.mesh, &Options::default()).unwrap();
+    let r = params.radius;
+    let (first, last) = (to_ends(cl.points[0], &tube), to_ends(*cl.points.last().unwrap(), &tube));
+    assert!(first.iter().any(|&d| d <= 1.5 * r) && last.iter().any(|&d| d <= 1.5 * r));
+    let err = centerline_error(&cl.points, &tube.truth, 2.0 * r);
+    assert!(err.core.mean <= 0.01 && err.core.p95 <= 0.03 && err.core.max <= 0.05, "{err:?}");
 }

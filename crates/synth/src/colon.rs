@@ -166,12 +166,14 @@ struct Colon<'a> {
     params: &'a ColonParams,
     spline: BSpline,
     extension: f64,
-    u_end: f64,
+    /// The spline's parameter range the tube is built around: the whole extended curve
+    /// (then cut at the end planes), or just the colon's own length (then capped).
+    domain: (f64, f64),
 }
 
 impl TubeCurve for Colon<'_> {
     fn domain(&self) -> (f64, f64) {
-        (0.0, self.u_end)
+        self.domain
     }
 
     fn eval(&self, t: f64) -> [DVec3; 3] {
@@ -320,19 +322,34 @@ fn centerline(params: &ColonParams, g: &Geometry) -> Result<(BSpline, f64), Synt
 ///
 /// The same parameters (seed included) give the identical mesh.
 pub fn colon(params: &ColonParams) -> Result<Tube, SynthError> {
+    colon_tube(params, false)
+}
+
+/// A [`colon`] closed at both ends by hemispherical caps (the iso-surface round the
+/// centerline's own length, not extended), as the marching cubes of a segmentation mask
+/// gives it: watertight. The truth runs from `s = 0` to `s = length`; each cap's tip lies a
+/// radius beyond.
+pub fn closed_colon(params: &ColonParams) -> Result<Tube, SynthError> {
+    colon_tube(params, true)
+}
+
+fn colon_tube(params: &ColonParams, closed: bool) -> Result<Tube, SynthError> {
     let g = params.validate()?;
     let (spline, u_end) = centerline(params, &g)?;
     let ext = g.extension;
-    let curve = Colon { params, spline, extension: ext, u_end };
-    let spline = &curve.spline;
     let (u_a, u_b) = (spline.param_at(ext), spline.param_at(ext + params.length));
+    let domain = if closed { (u_a, u_b) } else { (0.0, u_end) };
+    let curve = Colon { params, spline, extension: ext, domain };
+    let spline = &curve.spline;
 
     let samples = (spline.max_speed() * u_end / (0.5 * g.r_min)).ceil() as usize + 1;
     let gap = spline.max_speed() * u_end / (samples - 1) as f64;
     let [c0, d0, _] = spline.eval(u_a);
     let [c1, d1, _] = spline.eval(u_b);
+    let (r_a, r_b) = (params.radius_at(0.0), params.radius_at(params.length));
+    let caps = if closed { TAU * (r_a * r_a + r_b * r_b) } else { 0.0 };
     let spec = TubeSpec {
-        area: params.area(),
+        area: params.area() + caps,
         triangles: params.triangles,
         seed: params.seed,
         band: Band {
@@ -359,7 +376,10 @@ pub fn colon(params: &ColonParams) -> Result<Tube, SynthError> {
                 zone: (spline.param_at(ext + params.length - 2.0 * g.r_max), f64::INFINITY),
                 radius: params.radius_at(params.length),
             },
-        ],
+        ]
+        .into_iter()
+        .filter(|_| !closed)
+        .collect(),
     };
     let (mesh, _h) = irregular_tube(&curve, &spec)?;
 

@@ -50,7 +50,7 @@ mod spline;
 mod truth;
 mod tube;
 
-pub use colon::{colon, ColonParams};
+pub use colon::{closed_colon, colon, ColonParams};
 pub use error::SynthError;
 pub use helix::{capped_helix, irregular_helix, structured_helix, Caps, HelixParams};
 pub use metrics::{

@@ -6,7 +6,8 @@ use anyhow::{Context, Result};
 use clap::Subcommand;
 use lumen_io::write_mesh;
 use lumen_synth::{
-    capped_helix, colon, irregular_helix, structured_helix, Caps, ColonParams, HelixParams, Tube,
+    capped_helix, closed_colon, colon, irregular_helix, structured_helix, Caps, ColonParams,
+    HelixParams, Tube,
 };
 
 use crate::progress::Progress;
@@ -70,6 +71,9 @@ struct ColonArgs {
     /// Arc length between folds, mm.
     #[arg(long, default_value_t = 20.0)]
     fold_period: f64,
+    /// Close both ends with hemispherical caps: a watertight tube.
+    #[arg(long)]
+    closed: bool,
     #[command(flatten)]
     out: OutputArgs,
 }
@@ -142,7 +146,7 @@ pub fn run(args: Args) -> Result<()> {
             };
             let progress =
                 Progress::start(format!("generating {}", c.out.output.display()), c.out.quiet);
-            let tube = colon(&params)?;
+            let tube = if c.closed { closed_colon(&params)? } else { colon(&params)? };
             drop(progress);
             write(&tube, &c.out)
         }
