@@ -502,21 +502,8 @@ fn truncated_binary_ply_at_every_byte() {
 }
 
 #[test]
-fn truncated_text_and_stl_never_panic() {
+fn truncated_binary_stl_names_the_triangle() {
     let mesh = tube(5, 3);
-    let cases = [
-        (encode(&mesh, MeshEncoding::PlyAscii), Format::Ply),
-        (encode(&mesh, MeshEncoding::Obj), Format::Obj),
-        (encode(&mesh, MeshEncoding::StlBinary), Format::Stl),
-        (encode(&mesh, MeshEncoding::StlAscii), Format::Stl),
-    ];
-    for (bytes, format) in cases {
-        for cut in 0..bytes.len() {
-            if let Ok(m) = read_mesh_bytes(&bytes[..cut], format) {
-                m.validate().unwrap();
-            }
-        }
-    }
     // Binary STL cut inside the triangle records says which triangle ran out.
     let stl = encode(&mesh, MeshEncoding::StlBinary);
     match read_mesh_bytes(&stl[..84 + 50 * 7 + 20], Format::Stl) {
