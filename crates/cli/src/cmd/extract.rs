@@ -15,7 +15,9 @@ use crate::progress::Progress;
 #[derive(clap::Args)]
 #[command(after_help = "Examples:\n  lumen extract data/helix_structured.ply -o helix.csv\n  \
                         lumen extract colon.stl -o colon.json --reverse\n  \
-                        lumen extract colon.ply -o colon.csv --step 1.0")]
+                        lumen extract colon.ply -o colon.csv --step 1.0\n  \
+                        lumen extract scan.stl -o scan.csv --repair --weld-tolerance 1e-4\n  \
+                        lumen extract intestine.ply -o path.csv --inlet 12.5,-40,80")]
 pub struct Args {
     /// Input mesh: .ply, .stl or .obj.
     mesh: PathBuf,
