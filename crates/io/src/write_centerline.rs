@@ -24,16 +24,29 @@ pub enum CenterlineFormat {
     /// JSON: the first branch's `points`, `radii`, `section_radii`, `arc_length`,
     /// `tangents`; `branches`, each with those and its `parent`; and a `summary`.
     Json,
+    /// SWC, the neuron-tracing tree format: `id type x y z radius parent` per point, ids from
+    /// 1, each point's parent the one before it, -1 at each branch's first point; type 0
+    /// (undefined), radius the inscribed radius.
+    Swc,
+    /// Wavefront OBJ: `v` per point and one `l` polyline per branch.
+    Obj,
 }
 
 impl CenterlineFormat {
-    /// The format named by a path's extension (`.csv`, `.ply`, `.json`, any case).
+    /// The format named by a path's extension (`.csv`, `.ply`, `.json`, `.swc`, `.obj`, any
+    /// case).
     pub fn from_path(path: &Path) -> Option<Self> {
         let ext = path.extension()?.to_str()?;
-        [("csv", Self::Csv), ("ply", Self::Ply), ("json", Self::Json)]
-            .into_iter()
-            .find(|(name, _)| ext.eq_ignore_ascii_case(name))
-            .map(|(_, format)| format)
+        [
+            ("csv", Self::Csv),
+            ("ply", Self::Ply),
+            ("json", Self::Json),
+            ("swc", Self::Swc),
+            ("obj", Self::Obj),
+        ]
+        .into_iter()
+        .find(|(name, _)| ext.eq_ignore_ascii_case(name))
+        .map(|(_, format)| format)
     }
 }
 
@@ -93,7 +106,40 @@ pub fn write_centerlines_to(
         CenterlineFormat::Csv => csv(w, branches),
         CenterlineFormat::Ply => ply(w, branches),
         CenterlineFormat::Json => json(w, branches, input),
+        CenterlineFormat::Swc => swc(w, branches),
+        CenterlineFormat::Obj => obj(w, branches),
     }
+}
+
+fn swc(w: &mut dyn Write, branches: &[Centerline]) -> io::Result<()> {
+    writeln!(w, "# lumen centerline: id type x y z radius parent")?;
+    let mut id = 0usize;
+    for cl in branches {
+        for (i, ([x, y, z], r)) in cl.points.iter().zip(&cl.radii).enumerate() {
+            id += 1;
+            let parent = if i == 0 { -1 } else { id as i64 - 1 };
+            writeln!(w, "{id} 0 {x} {y} {z} {r} {parent}")?;
+        }
+    }
+    Ok(())
+}
+
+fn obj(w: &mut dyn Write, branches: &[Centerline]) -> io::Result<()> {
+    writeln!(w, "# lumen centerline, one polyline per branch")?;
+    for cl in branches {
+        for [x, y, z] in &cl.points {
+            writeln!(w, "v {x} {y} {z}")?;
+        }
+    }
+    let mut first = 1;
+    for cl in branches {
+        if cl.len() >= 2 {
+            let ids: Vec<String> = (first..first + cl.len()).map(|i| i.to_string()).collect();
+            writeln!(w, "l {}", ids.join(" "))?;
+        }
+        first += cl.len();
+    }
+    Ok(())
 }
 
 /// The parent of every branch written: they are all roots until trees come.

@@ -902,3 +902,34 @@ fn truncated_text_and_stl_give_the_documented_kinds() {
         );
     }
 }
+
+#[test]
+fn centerline_swc_and_obj_hold_every_branch() {
+    let (a, b) = (centerline(), centerline());
+    let input = InputCounts::default();
+    let mut swc = Vec::new();
+    write_centerlines_to(&mut swc, CenterlineFormat::Swc, &[a.clone(), b.clone()], &input).unwrap();
+    let rows: Vec<Vec<f64>> = String::from_utf8(swc)
+        .unwrap()
+        .lines()
+        .filter(|l| !l.starts_with('#'))
+        .map(|l| l.split(' ').map(|x| x.parse().unwrap()).collect())
+        .collect();
+    assert_eq!(rows.len(), 10);
+    for (i, r) in rows.iter().enumerate() {
+        assert_eq!(r[0], (i + 1) as f64);
+        // A root at each branch's first point, else the point before.
+        let parent = if i % 5 == 0 { -1.0 } else { i as f64 };
+        assert_eq!(r[6], parent, "row {i}");
+        assert_eq!(r[5], a.radii[i % 5]);
+    }
+    let mut obj = Vec::new();
+    write_centerlines_to(&mut obj, CenterlineFormat::Obj, &[a, b], &input).unwrap();
+    let text = String::from_utf8(obj).unwrap();
+    assert_eq!(text.lines().filter(|l| l.starts_with("v ")).count(), 10);
+    let lines: Vec<&str> = text.lines().filter(|l| l.starts_with("l ")).collect();
+    assert_eq!(lines, ["l 1 2 3 4 5", "l 6 7 8 9 10"]);
+    // lumen's own OBJ reader takes the points back (and no faces).
+    let m = read_mesh_bytes(text.as_bytes(), Format::Obj).unwrap();
+    assert_eq!((m.positions.len(), m.triangles.len()), (10, 0));
+}

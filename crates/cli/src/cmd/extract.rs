@@ -1,4 +1,4 @@
-//! `lumen extract MESH -o OUT.{csv,ply,json}`
+//! `lumen extract MESH -o OUT.{csv,ply,json,swc,obj}`
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -21,7 +21,7 @@ use crate::progress::Progress;
 pub struct Args {
     /// Input mesh: .ply, .stl or .obj.
     mesh: PathBuf,
-    /// Output centerline, format by extension: .csv, .ply or .json
+    /// Output centerline, format by extension: .csv, .ply, .json, .swc or .obj
     /// [default: MESH's name with `_centerline.csv`, in the current directory].
     #[arg(short, long)]
     output: Option<PathBuf>,
