@@ -4,6 +4,10 @@ use std::path::PathBuf;
 
 use thiserror::Error;
 
+/// The most a gzip-compressed input may inflate, relative to its compressed size (ASCII
+/// meshes compress about 5 to 10 times; a bomb, thousands).
+pub const GZIP_RATIO: u64 = 64;
+
 /// What went wrong reading a mesh or writing a result, and where.
 ///
 /// Bad input is always one of these, never a panic. Element and face indices count from 0
@@ -21,10 +25,22 @@ pub enum IoError {
         source: std::io::Error,
     },
     /// The extension names no format this crate reads or writes.
-    #[error("{}: unknown format (expected .ply, .stl or .obj; .csv, .ply or .json for centerlines)", path.display())]
+    #[error(
+        "{}: unknown format (expected .ply, .stl or .obj, each optionally .gz; .csv, .ply, \
+         .json, .swc or .obj for centerlines)",
+        path.display()
+    )]
     UnknownFormat {
         /// The file concerned.
         path: PathBuf,
+    },
+    /// A gzip-compressed file inflates past the bound (a decompression bomb, or not a mesh).
+    #[error("{}: decompresses to more than {limit} bytes, over {GZIP_RATIO} times its size", path.display())]
+    Inflated {
+        /// The file concerned.
+        path: PathBuf,
+        /// The bound it passed.
+        limit: u64,
     },
     /// A PLY header line is malformed, or the header as a whole is inconsistent.
     #[error("PLY header line {line}: {message}")]

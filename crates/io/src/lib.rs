@@ -45,7 +45,7 @@ mod write_centerline;
 mod write_mesh;
 
 pub use atomic::write_atomic;
-pub use error::IoError;
+pub use error::{IoError, GZIP_RATIO};
 pub use mmap::FileBytes;
 pub use read::{read_mesh, read_mesh_bytes, Format};
 pub use write_centerline::{

@@ -4,6 +4,7 @@ use std::path::Path;
 
 use lumen_mesh::{Mesh, MeshError};
 
+use crate::error::GZIP_RATIO;
 use crate::{mmap::FileBytes, IoError};
 
 /// A mesh file format.
@@ -19,8 +20,10 @@ pub enum Format {
 }
 
 impl Format {
-    /// The format named by a path's extension (`.ply`, `.stl`, `.obj`, any case).
+    /// The format named by a path's extension (`.ply`, `.stl`, `.obj`, any case), also
+    /// under a `.gz`.
     pub fn from_path(path: &Path) -> Option<Self> {
+        let path = if gzipped(path) { Path::new(path.file_stem()?) } else { path };
         let ext = path.extension()?.to_str()?;
         [("ply", Self::Ply), ("stl", Self::Stl), ("obj", Self::Obj)]
             .into_iter()
@@ -29,12 +32,36 @@ impl Format {
     }
 }
 
-/// Reads a mesh file, choosing the format by extension. Large files are memory-mapped.
+/// Reads a mesh file, choosing the format by extension. Large files are memory-mapped;
+/// `.gz` files are inflated first, to at most [`GZIP_RATIO`] times their size.
 pub fn read_mesh(path: &Path) -> Result<Mesh, IoError> {
     let format =
         Format::from_path(path).ok_or_else(|| IoError::UnknownFormat { path: path.into() })?;
     let bytes = FileBytes::open(path)?;
+    if gzipped(path) {
+        return read_mesh_bytes(&inflate(&bytes, path)?, format);
+    }
     read_mesh_bytes(&bytes, format)
+}
+
+fn gzipped(path: &Path) -> bool {
+    path.extension().and_then(|e| e.to_str()).is_some_and(|e| e.eq_ignore_ascii_case("gz"))
+}
+
+/// The inflated bytes of a gzip file (every member of a multi-member one), refused past
+/// [`GZIP_RATIO`] times the compressed size.
+fn inflate(compressed: &[u8], path: &Path) -> Result<Vec<u8>, IoError> {
+    use std::io::Read;
+    let limit = GZIP_RATIO * compressed.len() as u64;
+    let mut out = Vec::new();
+    flate2::read::MultiGzDecoder::new(compressed)
+        .take(limit + 1)
+        .read_to_end(&mut out)
+        .map_err(|source| IoError::Io { path: path.into(), source })?;
+    if out.len() as u64 > limit {
+        return Err(IoError::Inflated { path: path.into(), limit });
+    }
+    Ok(out)
 }
 
 /// Reads a mesh from the bytes of a file in `format`.
@@ -74,6 +101,8 @@ mod tests {
         assert_eq!(Format::from_path(Path::new("b.Stl")), Some(Format::Stl));
         assert_eq!(Format::from_path(Path::new("b.obj")), Some(Format::Obj));
         assert_eq!(Format::from_path(Path::new("b.off")), None);
+        assert_eq!(Format::from_path(Path::new("c.ply.GZ")), Some(Format::Ply));
+        assert_eq!(Format::from_path(Path::new("c.gz")), None);
         assert_eq!(Format::from_path(Path::new("ply")), None);
         assert!(matches!(read_mesh(Path::new("x.off")), Err(IoError::UnknownFormat { .. })));
     }

@@ -933,3 +933,33 @@ fn centerline_swc_and_obj_hold_every_branch() {
     let m = read_mesh_bytes(text.as_bytes(), Format::Obj).unwrap();
     assert_eq!((m.positions.len(), m.triangles.len()), (10, 0));
 }
+
+#[test]
+fn gzipped_files_read_as_their_contents_and_bombs_are_refused() {
+    use std::io::Write as _;
+    let gzip = |bytes: &[u8]| {
+        let mut e = flate2::write::GzEncoder::new(Vec::new(), flate2::Compression::default());
+        e.write_all(bytes).unwrap();
+        e.finish().unwrap()
+    };
+    let mesh = tube(5, 3);
+    for (name, encoding) in
+        [("m.ply.gz", MeshEncoding::PlyAscii), ("m.stl.gz", MeshEncoding::StlBinary)]
+    {
+        let path = scratch("gzip").join(name);
+        std::fs::write(&path, gzip(&encode(&mesh, encoding))).unwrap();
+        let plain = read_mesh_bytes(&encode(&mesh, encoding), Format::from_path(&path).unwrap());
+        assert_eq!(read_mesh(&path).unwrap(), plain.unwrap(), "{name}");
+    }
+    // Ten megabytes of zeros inflate a thousandfold.
+    let bomb = scratch("gzip-bomb").join("bomb.obj.gz");
+    std::fs::write(&bomb, gzip(&vec![0u8; 10 << 20])).unwrap();
+    match read_mesh(&bomb) {
+        Err(IoError::Inflated { limit, .. }) => assert!(limit < 2 << 20),
+        other => panic!("{other:?}"),
+    }
+    // Not gzip at all.
+    let fake = scratch("gzip-fake").join("fake.ply.gz");
+    std::fs::write(&fake, b"ply\nformat ascii 1.0\n").unwrap();
+    assert!(matches!(read_mesh(&fake), Err(IoError::Io { .. })));
+}
