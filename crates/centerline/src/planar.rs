@@ -101,14 +101,9 @@ pub fn planar_centerline(
                 // The chords cut inside the wall, unevenly around the section. The wall
                 // section is taken about the cut's origin, the last pass's point: the passes
                 // re-centre it.
-                // (Not where the wall comes out far from the chords: on a tube it adds their
-                // segments, a few percent, and more means a bend estimate gone wrong.)
-                let chords = polygon.clone();
-                match wall_section(mesh, &plane, p, bend, &mut polygon, &edges) {
-                    Some((c, a)) if a >= area && a <= 1.5 * area && in_box(c, &polygon) => {
-                        (centroid, area) = (c, a);
-                    }
-                    _ => polygon = chords,
+                if let Some(wall) = wall_section(mesh, &plane, p, bend, &mut polygon, &edges, area)
+                {
+                    (centroid, area) = wall;
                 }
                 let equivalent = (area / std::f64::consts::PI).sqrt();
                 // A cut far from its ring, much longer than it (the plane ran along the
@@ -176,13 +171,6 @@ pub fn planar_centerline(
         .collect();
     let points = out_points.iter().map(|p| p.to_array()).collect();
     Centerline::with_section_radii(points, inscribed, out_radii, Method::Planar)
-}
-
-/// Whether `p` lies in the bounding box of `points`.
-fn in_box(p: DVec3, points: &[DVec3]) -> bool {
-    let lo = points.iter().copied().fold(DVec3::INFINITY, DVec3::min);
-    let hi = points.iter().copied().fold(DVec3::NEG_INFINITY, DVec3::max);
-    p.cmpge(lo).all() && p.cmple(hi).all()
 }
 
 /// Inlet point, the kept stations, outlet point.

@@ -19,8 +19,10 @@ use crate::plane_cut::Plane;
 /// error from 0.8% to 0.05% of the radius.
 ///
 /// Returns the area centroid and area, and moves `points` onto the wall; `None` (and
-/// `points` left as they are) when the section is not star-shaped about `centre` or has no
-/// area.
+/// `points` left as they are) when the section is not star-shaped about `centre`, or comes
+/// out far from the chords' (`chord_area`): on a tube the wall adds the chords' segments,
+/// a few percent, so less area, more than 1.5 times it or a centroid outside the moved
+/// points' bounding box means a bend estimate gone wrong.
 pub(crate) fn wall_section(
     mesh: &Mesh,
     plane: &Plane,
@@ -28,6 +30,7 @@ pub(crate) fn wall_section(
     bend: DVec3,
     points: &mut [DVec3],
     edges: &[[u32; 2]],
+    chord_area: f64,
 ) -> Option<(DVec3, f64)> {
     let n = plane.normal;
     let pos = |v: u32| DVec3::from(mesh.positions[v as usize].map(f64::from));
@@ -53,24 +56,33 @@ pub(crate) fn wall_section(
     }
     // Where the plane grazes a face the cut can zigzag, stepping back by a little: those
     // points are left out, and stay on their chords.
-    let (area, moment) = match integrate(&polar, n) {
-        Some(integral) => {
-            for (p, &(u, rho)) in points.iter_mut().zip(&polar) {
-                *p = centre + u * rho;
-            }
-            integral
-        }
+    let (moved, (area, moment)) = match integrate(&polar, n) {
+        Some(integral) => (None, integral),
         None => {
             let kept = monotone(&polar, n)?;
             let subset: Vec<(DVec3, f64)> = kept.iter().map(|&i| polar[i]).collect();
-            let integral = integrate(&subset, n)?;
-            for &i in &kept {
-                points[i] = centre + polar[i].0 * polar[i].1;
-            }
-            integral
+            let mut moved = vec![false; points.len()];
+            kept.iter().for_each(|&i| moved[i] = true);
+            (Some(moved), integrate(&subset, n)?)
         }
     };
-    Some((centre + moment / area, area.abs()))
+    let (centroid, area) = (centre + moment / area, area.abs());
+    let is_moved = |i: usize| moved.as_ref().is_none_or(|m| m[i]);
+    let position =
+        |i: usize| if is_moved(i) { centre + polar[i].0 * polar[i].1 } else { points[i] };
+    let lo = (0..points.len()).map(position).fold(DVec3::INFINITY, DVec3::min);
+    let hi = (0..points.len()).map(position).fold(DVec3::NEG_INFINITY, DVec3::max);
+    let plausible = area >= chord_area
+        && area <= 1.5 * chord_area
+        && centroid.cmpge(lo).all()
+        && centroid.cmple(hi).all();
+    if !plausible {
+        return None;
+    }
+    for (i, p) in points.iter_mut().enumerate().filter(|(i, _)| is_moved(*i)) {
+        *p = centre + polar[i].0 * polar[i].1;
+    }
+    Some((centroid, area))
 }
 
 /// Area and moment about the centre of the curve through `polar` (unit direction, distance)

@@ -177,11 +177,10 @@ fn components(mesh: &Mesh, topology: &Topology) -> Vec<ComponentSummary> {
     let n = labels.count();
     let (mut faces, mut vertices, mut loops) = (vec![0usize; n], vec![0usize; n], vec![0usize; n]);
     let mut edges = vec![0.0f64; n];
-    let degenerate: std::collections::HashSet<FaceId> =
-        topology.degenerate_faces().iter().copied().collect();
     for (f, t) in mesh.triangles.iter().enumerate() {
         let f = FaceId(f as u32);
-        if degenerate.contains(&f) {
+        // Degenerate faces (a repeated vertex) are not in the topology.
+        if t[0] == t[1] || t[1] == t[2] || t[2] == t[0] {
             continue;
         }
         let Some(c) = labels.of(VertexId(t[0])) else { continue };

@@ -4,7 +4,7 @@ use std::path::PathBuf;
 
 use anyhow::{Context, Result};
 use lumen_io::read_mesh;
-use lumen_mesh::{Diagnosis, Topology};
+use lumen_mesh::{Diagnosis, FaceId, Topology, VertexId};
 use serde_json::json;
 
 /// Arguments of `lumen check`.
@@ -33,40 +33,23 @@ pub fn run(args: Args) -> Result<bool> {
     let topology = Topology::build(&mesh)?;
     let d = Diagnosis::of(&mesh, &topology);
     let handles: usize = d.components.iter().map(|c| c.handles).sum();
-    let pairs = |e: &[[lumen_mesh::VertexId; 2]]| -> Vec<[u32; 2]> {
-        e.iter().map(|[a, b]| [a.0, b.0]).collect()
-    };
+    // Each problem: its name, its count, and the elements at fault (as plain indices).
+    let listed = |name, ids: Vec<serde_json::Value>| (name, ids.len(), json!(ids));
+    let vertices = |v: &[VertexId]| v.iter().map(|v| json!(v.0)).collect();
+    let faces = |f: &[FaceId]| f.iter().map(|f| json!(f.0)).collect();
+    let pairs = |e: &[[VertexId; 2]]| e.iter().map(|[a, b]| json!([a.0, b.0])).collect();
+    let counted = |name, count| (name, count, json!(null));
     let problems: Vec<(&str, usize, serde_json::Value)> = vec![
-        ("non-manifold edges", d.non_manifold_edges.len(), json!(pairs(&d.non_manifold_edges))),
-        (
-            "non-manifold vertices",
-            d.non_manifold_vertices.len(),
-            json!(d.non_manifold_vertices.iter().map(|v| v.0).collect::<Vec<_>>()),
-        ),
-        (
-            "degenerate faces",
-            d.degenerate_faces.len(),
-            json!(d.degenerate_faces.iter().map(|f| f.0).collect::<Vec<_>>()),
-        ),
-        (
-            "zero-area faces",
-            d.zero_area_faces.len(),
-            json!(d.zero_area_faces.iter().map(|f| f.0).collect::<Vec<_>>()),
-        ),
-        (
-            "duplicated faces",
-            d.duplicate_faces.len(),
-            json!(d.duplicate_faces.iter().map(|f| f.0).collect::<Vec<_>>()),
-        ),
-        ("flipped edges", d.flipped_edges.len(), json!(pairs(&d.flipped_edges))),
-        (
-            "isolated vertices",
-            d.isolated_vertices.len(),
-            json!(d.isolated_vertices.iter().map(|v| v.0).collect::<Vec<_>>()),
-        ),
-        ("no triangles", usize::from(d.components.is_empty()), json!(null)),
-        ("extra components", d.components.len().saturating_sub(1), json!(null)),
-        ("handles", handles, json!(null)),
+        listed("non-manifold edges", pairs(&d.non_manifold_edges)),
+        listed("non-manifold vertices", vertices(&d.non_manifold_vertices)),
+        listed("degenerate faces", faces(&d.degenerate_faces)),
+        listed("zero-area faces", faces(&d.zero_area_faces)),
+        listed("duplicated faces", faces(&d.duplicate_faces)),
+        listed("flipped edges", pairs(&d.flipped_edges)),
+        listed("isolated vertices", vertices(&d.isolated_vertices)),
+        counted("no triangles", usize::from(d.components.is_empty())),
+        counted("extra components", d.components.len().saturating_sub(1)),
+        counted("handles", handles),
     ];
     let found: Vec<_> = problems.iter().filter(|p| p.1 > 0).collect();
     let clean = found.is_empty();
