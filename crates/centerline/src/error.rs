@@ -13,11 +13,11 @@ pub enum CenterlineError {
     /// The mesh has no triangles.
     #[error("the mesh has no triangles")]
     EmptyMesh,
-    /// The method needs one non-branching tube: one component with at most two boundary
-    /// loops, its ends at least two edges apart.
+    /// The method needs one connected tubular surface whose ends are at least two edges
+    /// apart.
     #[error(
-        "method `{method}` needs one non-branching tube (1 component, at most 2 boundary loops); \
-         found {components} component(s) and {boundary_loops} boundary loop(s)"
+        "method `{method}` needs one connected tubular surface; found {components} \
+         component(s) and {boundary_loops} boundary loop(s)"
     )]
     UnsupportedTopology {
         /// The method asked for.
@@ -26,6 +26,12 @@ pub enum CenterlineError {
         boundary_loops: usize,
         /// Connected components found.
         components: usize,
+    },
+    /// The surface branches, and a single centerline was asked for.
+    #[error("the surface branches into {branches} branches: extract its tree instead")]
+    Branching {
+        /// Branches found.
+        branches: usize,
     },
     /// A parameter is out of its range.
     #[error("invalid {name} = {value}: {reason}")]

@@ -1,10 +1,15 @@
 //! The entry point: a mesh in, a centerline out.
 
-use lumen_mesh::{Components, Mesh, Topology, VertexId};
+use glam::DVec3;
+use lumen_mesh::{Components, Csr, Mesh, Topology, VertexId};
+use rayon::prelude::*;
 
+use crate::front_tree::{front_tree, FrontTree};
+use crate::junction::{join, junction_point};
+use crate::planar::{finish, refine, End, RawLine};
 use crate::{
     centroid_centerline, end_sections, far_ends, planar_centerline, sections, Centerline,
-    CenterlineError, EndSections, Method,
+    CenterlineError, CenterlineTree, EndSections, Junction, Method,
 };
 
 /// How to extract a centerline.
@@ -37,7 +42,7 @@ pub enum Inlet {
 /// `ends` with the end `choice` names as the inlet.
 fn choose(
     mesh: &Mesh,
-    loops: &lumen_mesh::Csr<VertexId>,
+    loops: &Csr<VertexId>,
     ends: EndSections,
     choice: Inlet,
 ) -> Result<EndSections, CenterlineError> {
@@ -67,12 +72,45 @@ fn choose(
     Ok(if swap { EndSections { inlet: ends.outlet, outlet: ends.inlet } } else { ends })
 }
 
-/// Extracts the centerline of a tubular mesh whose topology is already built.
+/// Extracts the centerline of a non-branching tubular mesh whose topology is already built
+/// (a [`CenterlineError::Branching`] error if it branches: see [`extract_tree_with_topology`]).
 pub fn extract_with_topology(
     mesh: &Mesh,
     topology: &Topology,
     options: &Options,
 ) -> Result<Centerline, CenterlineError> {
+    let mut tree = extract_tree_with_topology(mesh, topology, options)?;
+    match tree.branches.len() {
+        1 => Ok(tree.branches.pop().expect("one branch")),
+        branches => Err(CenterlineError::Branching { branches }),
+    }
+}
+
+/// Builds the topology of `mesh` and extracts its centerline (see [`extract_with_topology`]).
+pub fn extract(mesh: &Mesh, options: &Options) -> Result<Centerline, CenterlineError> {
+    let topology = Topology::build(mesh)?;
+    extract_with_topology(mesh, &topology, options)
+}
+
+/// Builds the topology of `mesh` and extracts its centerline tree (see
+/// [`extract_tree_with_topology`]).
+pub fn extract_tree(mesh: &Mesh, options: &Options) -> Result<CenterlineTree, CenterlineError> {
+    let topology = Topology::build(mesh)?;
+    extract_tree_with_topology(mesh, &topology, options)
+}
+
+/// Extracts the centerline tree of a connected tubular mesh, branching or not.
+///
+/// The front runs from the inlet: the longer of two boundary loops, the largest (longest)
+/// of more, or the diameter's end on a closed surface; the other loops are its outlets. Where
+/// the front splits ([`front_tree`](crate::front_tree)) the branch ends and its children
+/// start, each refined on its own; the junction is where their axes meet. A non-branching
+/// tube is one branch, the same as [`extract_with_topology`] gives.
+pub fn extract_tree_with_topology(
+    mesh: &Mesh,
+    topology: &Topology,
+    options: &Options,
+) -> Result<CenterlineTree, CenterlineError> {
     if mesh.triangles.is_empty() {
         return Err(CenterlineError::EmptyMesh);
     }
@@ -82,31 +120,154 @@ pub fn extract_with_topology(
         boundary_loops: loops.len(),
         components: Components::build(mesh).count(),
     };
-    let ends = match loops.len() {
-        2 => end_sections(mesh, loops, false),
-        0 | 1 => far_ends(mesh, topology, loops, false).ok_or_else(unsupported)?,
-        _ => return Err(unsupported()),
+    let (ends, outlets): (EndSections, Vec<Vec<VertexId>>) = match loops.len() {
+        0..=2 => {
+            let ends = match loops.len() {
+                2 => end_sections(mesh, loops, false),
+                _ => far_ends(mesh, topology, loops, false).ok_or_else(unsupported)?,
+            };
+            let ends = match options.inlet {
+                Some(choice) => choose(mesh, loops, ends, choice)?,
+                None => ends,
+            };
+            let ends = if options.reverse {
+                EndSections { inlet: ends.outlet, outlet: ends.inlet }
+            } else {
+                ends
+            };
+            let outlets = vec![ends.outlet.clone()];
+            (ends, outlets)
+        }
+        _ => {
+            let inlet = match options.inlet {
+                Some(choice) => choose_loop(mesh, loops, choice)?,
+                None => (0..loops.len())
+                    .max_by(|&a, &b| {
+                        perimeter(mesh, loops.group(a)).total_cmp(&perimeter(mesh, loops.group(b)))
+                    })
+                    .expect("loops"),
+            };
+            let outlets: Vec<Vec<VertexId>> =
+                (0..loops.len()).filter(|&i| i != inlet).map(|i| loops.group(i).to_vec()).collect();
+            let ends = EndSections { inlet: loops.group(inlet).to_vec(), outlet: outlets.concat() };
+            (ends, outlets)
+        }
     };
-    let ends = match options.inlet {
-        Some(choice) => choose(mesh, loops, ends, choice)?,
-        None => ends,
-    };
-    let ends =
-        if options.reverse { EndSections { inlet: ends.outlet, outlet: ends.inlet } } else { ends };
     let sections = sections(mesh, topology, &ends);
     // The front reaches every vertex on a face exactly when the mesh is one component.
     let on_faces = (0..mesh.vertex_count() as u32).filter(|&v| topology.is_used(VertexId(v)));
     if sections.vertex_count() != on_faces.count() {
         return Err(unsupported());
     }
-    Ok(match options.method {
-        Method::Paper => centroid_centerline(mesh, &sections, Method::Paper),
-        Method::Planar => planar_centerline(mesh, topology, &ends, &sections),
-    })
+    let outlet_refs: Vec<&[VertexId]> = outlets.iter().map(Vec::as_slice).collect();
+    let front = front_tree(mesh, topology, &sections, &outlet_refs);
+    if front.unreached_outlets > 0 {
+        return Err(unsupported());
+    }
+    if front.branches.len() == 1 && loops.len() <= 2 {
+        let cl = match options.method {
+            Method::Paper => centroid_centerline(mesh, &sections, Method::Paper),
+            Method::Planar => planar_centerline(mesh, topology, &ends, &sections),
+        };
+        return Ok(CenterlineTree { cycles_cut: front.meetings, ..CenterlineTree::single(cl) });
+    }
+    Ok(branch_tree(mesh, topology, &ends, &outlet_refs, front, options.method))
 }
 
-/// Builds the topology of `mesh` and extracts its centerline.
-pub fn extract(mesh: &Mesh, options: &Options) -> Result<Centerline, CenterlineError> {
-    let topology = Topology::build(mesh)?;
-    extract_with_topology(mesh, &topology, options)
+/// The front's branches refined one by one and joined at their junctions.
+fn branch_tree(
+    mesh: &Mesh,
+    topology: &Topology,
+    ends: &EndSections,
+    outlets: &[&[VertexId]],
+    front: FrontTree,
+    method: Method,
+) -> CenterlineTree {
+    let mut raws: Vec<RawLine> = front
+        .branches
+        .par_iter()
+        .map(|b| {
+            let csr = b.sections.as_csr();
+            match method {
+                Method::Paper => {
+                    let cl = centroid_centerline(mesh, &b.sections, Method::Paper);
+                    let points = cl.points.iter().map(|&p| DVec3::from(p)).collect();
+                    RawLine { walls: vec![Vec::new(); cl.len()], points, radii: cl.radii }
+                }
+                Method::Planar => {
+                    let start = match b.parent {
+                        None => End::Loop(&ends.inlet),
+                        Some(_) => End::Ring(csr.group(0)),
+                    };
+                    let end = match b.outlet {
+                        Some(j) => End::Loop(outlets[j]),
+                        None => End::Ring(csr.group(csr.len() - 1)),
+                    };
+                    refine(mesh, topology, &b.sections, start, end)
+                }
+            }
+        })
+        .collect();
+    let parents: Vec<Option<usize>> = front.branches.iter().map(|b| b.parent).collect();
+    let mut junctions = Vec::new();
+    for p in 0..raws.len() {
+        let children: Vec<usize> = (0..raws.len()).filter(|&c| parents[c] == Some(p)).collect();
+        if children.is_empty() {
+            continue;
+        }
+        let mut taken: Vec<RawLine> =
+            children.iter().map(|&c| std::mem::take(&mut raws[c])).collect();
+        let refs: Vec<&RawLine> = taken.iter().collect();
+        let point = junction_point(&raws[p], &refs)
+            .filter(|j| {
+                j.distance(raws[p].points[raws[p].points.len() - 1])
+                    < 3.0 * raws[p].radii.iter().copied().fold(0.0, f64::max)
+            })
+            .unwrap_or(raws[p].points[raws[p].points.len() - 1]);
+        let mut muts: Vec<&mut RawLine> = taken.iter_mut().collect();
+        join(&mut raws[p], &mut muts, point);
+        for (&c, raw) in children.iter().zip(taken) {
+            raws[c] = raw;
+        }
+        junctions.push(Junction { point: point.to_array(), parent: p, children });
+    }
+    let branches = raws
+        .into_par_iter()
+        .map(|raw| match method {
+            Method::Paper => Centerline::new(
+                raw.points.iter().map(|p| p.to_array()).collect(),
+                raw.radii,
+                Method::Paper,
+            ),
+            Method::Planar => finish(mesh, topology, raw),
+        })
+        .collect();
+    CenterlineTree { branches, parents, junctions, cycles_cut: front.meetings }
+}
+
+/// The boundary loop `choice` names.
+fn choose_loop(
+    mesh: &Mesh,
+    loops: &Csr<VertexId>,
+    choice: Inlet,
+) -> Result<usize, CenterlineError> {
+    match choice {
+        Inlet::Loop(n) if n < loops.len() => Ok(n),
+        Inlet::Loop(n) => Err(CenterlineError::InvalidParameter {
+            name: "inlet",
+            value: n as f64,
+            reason: "no such boundary loop (they are numbered from 0)",
+        }),
+        Inlet::Near(p) => {
+            let p = DVec3::from(p);
+            let d = |i: usize| crate::planar::ring(mesh, loops.group(i)).0.distance_squared(p);
+            Ok((0..loops.len()).min_by(|&a, &b| d(a).total_cmp(&d(b))).expect("loops"))
+        }
+    }
+}
+
+/// Length of a boundary loop, closed.
+fn perimeter(mesh: &Mesh, lp: &[VertexId]) -> f64 {
+    let pos = |v: VertexId| DVec3::from(mesh.position(v).map(f64::from));
+    (0..lp.len()).map(|i| pos(lp[i]).distance(pos(lp[(i + 1) % lp.len()]))).sum()
 }

@@ -49,11 +49,14 @@ mod error;
 mod external;
 mod extract;
 mod far_ends;
+mod front_tree;
 mod inscribed;
+mod junction;
 mod planar;
 mod plane_cut;
 mod sections;
 mod smooth;
+mod tree;
 mod wall;
 
 pub use centerline::{Centerline, Method};
@@ -61,8 +64,11 @@ pub use centroids::centroid_centerline;
 pub use clustering::{end_sections, EndSections};
 pub use error::CenterlineError;
 pub use external::external_vertices;
-pub use extract::{extract, extract_with_topology, Inlet, Options};
+pub use extract::{
+    extract, extract_tree, extract_tree_with_topology, extract_with_topology, Inlet, Options,
+};
 pub use far_ends::far_ends;
 pub use planar::planar_centerline;
 pub use plane_cut::{cross_section, CrossSection, Plane};
 pub use sections::{sections, Sections};
+pub use tree::{CenterlineTree, Junction};

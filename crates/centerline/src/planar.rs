@@ -35,18 +35,59 @@ pub fn planar_centerline(
     ends: &EndSections,
     sections: &Sections,
 ) -> Centerline {
+    let raw = refine(mesh, topology, sections, End::Loop(&ends.inlet), End::Loop(&ends.outlet));
+    finish(mesh, topology, raw)
+}
+
+/// One end of a run of sections.
+#[derive(Clone, Copy, Debug)]
+pub(crate) enum End<'a> {
+    /// A boundary loop (or a cap's tip, a single vertex): its section is the polygon.
+    Loop(&'a [VertexId]),
+    /// A piece of the front (a branch's end at a fork): its vertices' centroid.
+    Ring(&'a [VertexId]),
+}
+
+impl<'a> End<'a> {
+    fn vertices(self) -> &'a [VertexId] {
+        match self {
+            End::Loop(vs) | End::Ring(vs) => vs,
+        }
+    }
+
+    fn section(self, mesh: &Mesh) -> (DVec3, f64) {
+        match self {
+            End::Loop(vs) => loop_section(mesh, vs),
+            End::Ring(vs) => ring(mesh, vs),
+        }
+    }
+}
+
+/// Refined points before the final smoothing, ends included: with the mean section radius of
+/// each and the vertices its wall distance search starts from.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct RawLine {
+    pub points: Vec<DVec3>,
+    pub radii: Vec<f64>,
+    pub walls: Vec<Vec<VertexId>>,
+}
+
+/// The planar cuts along `sections` (whose first and last are `start` and `end`).
+pub(crate) fn refine(
+    mesh: &Mesh,
+    topology: &Topology,
+    sections: &Sections,
+    start: End<'_>,
+    end: End<'_>,
+) -> RawLine {
     let pos = |v: VertexId| DVec3::from(mesh.position(v).map(f64::from));
     let rings: Vec<(DVec3, f64)> = (0..sections.len())
         .into_par_iter()
         .with_min_len(64)
-        .map(|k| {
-            let s = sections.as_csr().group(k);
-            let c = s.iter().map(|&v| pos(v)).sum::<DVec3>() / s.len() as f64;
-            (c, s.iter().map(|&v| pos(v).distance(c)).sum::<f64>() / s.len() as f64)
-        })
+        .map(|k| ring(mesh, sections.as_csr().group(k)))
         .collect();
-    let inlet = loop_section(mesh, &ends.inlet);
-    let outlet = loop_section(mesh, &ends.outlet);
+    let inlet = start.section(mesh);
+    let outlet = end.section(mesh);
 
     // Stations: inner rings a quarter of a radius apart along the ring centroids (closer
     // cuts add points, not accuracy). Each keeps its current point, or None once dropped.
@@ -140,23 +181,30 @@ pub fn planar_centerline(
         }
     }
 
-    let mut out_points = vec![inlet.0];
-    let mut out_radii = vec![inlet.1];
-    let mut out_walls: Vec<&[VertexId]> = vec![&ends.inlet];
+    let mut raw = RawLine {
+        points: vec![inlet.0],
+        radii: vec![inlet.1],
+        walls: vec![start.vertices().to_vec()],
+    };
     for ((p, r), w) in points.iter().zip(&radii).zip(&wall_vertices) {
         if let Some(p) = p {
-            out_points.push(*p);
-            out_radii.push(*r);
-            out_walls.push(w.as_slice());
+            raw.points.push(*p);
+            raw.radii.push(*r);
+            raw.walls.push(w.iter().copied().collect());
         }
     }
-    out_points.push(outlet.0);
-    out_radii.push(outlet.1);
-    out_walls.push(&ends.outlet);
+    raw.points.push(outlet.0);
+    raw.radii.push(outlet.1);
+    raw.walls.push(end.vertices().to_vec());
+    raw
+}
+
+/// The refined points smoothed, kept in the bounding box, with their inscribed radii.
+pub(crate) fn finish(mesh: &Mesh, topology: &Topology, raw: RawLine) -> Centerline {
     // The points themselves smoothed over two radii either way: on folds and on coarse
     // meshes the cuts' errors alternate from station to station and average out, and on a
     // fold's flank a cut shifts with any tilt, so the flanks count for less.
-    let out_points = smooth(&out_points, &out_radii, POINT_SMOOTHING, true);
+    let out_points = smooth(&raw.points, &raw.radii, POINT_SMOOTHING, true);
     // On a real tube every point is a radius inside the walls; on a pathological mesh (a
     // spike, an end folded over itself) smoothing could overshoot, and no point may leave
     // the mesh's bounding box.
@@ -166,11 +214,11 @@ pub fn planar_centerline(
     let out_points: Vec<DVec3> = out_points.iter().map(|p| p.clamp(lo, hi)).collect();
     let inscribed = out_points
         .par_iter()
-        .zip(&out_walls)
+        .zip(&raw.walls)
         .map(|(&p, w)| wall_distance(mesh, topology, p, w.iter().copied()))
         .collect();
     let points = out_points.iter().map(|p| p.to_array()).collect();
-    Centerline::with_section_radii(points, inscribed, out_radii, Method::Planar)
+    Centerline::with_section_radii(points, inscribed, raw.radii, Method::Planar)
 }
 
 /// Inlet point, the kept stations, outlet point.
@@ -211,6 +259,13 @@ fn tangents(line: &[DVec3], radii: &[f64]) -> Vec<(DVec3, DVec3)> {
             (t, bend - t * bend.dot(t))
         })
         .collect()
+}
+
+/// Centroid and mean distance from it of a set of vertices.
+pub(crate) fn ring(mesh: &Mesh, vs: &[VertexId]) -> (DVec3, f64) {
+    let pos = |v: VertexId| DVec3::from(mesh.position(v).map(f64::from));
+    let c = vs.iter().map(|&v| pos(v)).sum::<DVec3>() / vs.len() as f64;
+    (c, vs.iter().map(|&v| pos(v).distance(c)).sum::<f64>() / vs.len() as f64)
 }
 
 /// Centroid and mean radius of a boundary loop, as a polygon in its mean plane.

@@ -13,6 +13,10 @@ pub struct Sections {
 }
 
 impl Sections {
+    pub(crate) fn from_csr(sections: Csr<VertexId>) -> Self {
+        Self { sections }
+    }
+
     /// The sections as groups of vertices.
     pub fn as_csr(&self) -> &Csr<VertexId> {
         &self.sections

@@ -11,7 +11,8 @@
 //!
 //! On the way out, [`write_mesh`] and [`write_centerline`] write atomically (temporary file,
 //! then rename) in the format the extension names: PLY, STL or OBJ for meshes; CSV, PLY or
-//! JSON for a [`lumen_centerline::Centerline`]. The `_to` variants write to any
+//! JSON, SWC or OBJ for a [`lumen_centerline::Centerline`] or a
+//! [`lumen_centerline::CenterlineTree`]. The `_to` variants write to any
 //! [`std::io::Write`].
 //!
 //! ```
@@ -49,7 +50,6 @@ pub use error::{IoError, GZIP_RATIO};
 pub use mmap::FileBytes;
 pub use read::{read_mesh, read_mesh_bytes, Format};
 pub use write_centerline::{
-    write_centerline, write_centerline_to, write_centerlines, write_centerlines_to,
-    CenterlineFormat, InputCounts,
+    write_centerline, write_centerline_to, write_tree, write_tree_to, CenterlineFormat, InputCounts,
 };
 pub use write_mesh::{write_mesh, write_mesh_to, MeshEncoding};

@@ -3,7 +3,7 @@
 use std::io::{self, Write};
 use std::path::Path;
 
-use lumen_centerline::Centerline;
+use lumen_centerline::{Centerline, CenterlineTree};
 
 use crate::atomic::write_atomic;
 use crate::IoError;
@@ -19,14 +19,18 @@ pub enum CenterlineFormat {
     /// several pieces.
     Csv,
     /// ASCII PLY: `double x y z radius section_radius` and `int branch` vertices, and an
-    /// `edge` element joining neighbours within a branch.
+    /// `edge` element joining neighbours within a branch and each parent's last point to its
+    /// children's first (the same junction point).
     Ply,
     /// JSON: the first branch's `points`, `radii`, `section_radii`, `arc_length`,
-    /// `tangents`; `branches`, each with those and its `parent`; and a `summary`.
+    /// `tangents`; `branches`, each with those and its `parent`; `junctions`, each with its
+    /// `point`, `parent` and `children`; and a `summary`.
     Json,
     /// SWC, the neuron-tracing tree format: `id type x y z radius parent` per point, ids from
-    /// 1, each point's parent the one before it, -1 at each branch's first point; type 0
-    /// (undefined), radius the inscribed radius.
+    /// 1, each point's parent the one before it, -1 at a root's first point; a child branch's
+    /// first point is its junction, already written as its parent's last, so it is left out
+    /// and its second point's parent is that one. Type 0 (undefined), radius the inscribed
+    /// radius.
     Swc,
     /// Wavefront OBJ: `v` per point and one `l` polyline per branch.
     Obj,
@@ -61,19 +65,15 @@ pub struct InputCounts {
 
 /// Writes a centerline to `path` atomically, in the format its extension names.
 pub fn write_centerline(path: &Path, cl: &Centerline, input: &InputCounts) -> Result<(), IoError> {
-    write_centerlines(path, std::slice::from_ref(cl), input)
+    write_tree(path, &CenterlineTree::single(cl.clone()), input)
 }
 
-/// Writes centerlines, one branch each, all roots (the pieces of a mesh in several pieces),
-/// to `path` atomically, in the format its extension names.
-pub fn write_centerlines(
-    path: &Path,
-    branches: &[Centerline],
-    input: &InputCounts,
-) -> Result<(), IoError> {
+/// Writes a centerline tree (or forest) to `path` atomically, in the format its extension
+/// names.
+pub fn write_tree(path: &Path, tree: &CenterlineTree, input: &InputCounts) -> Result<(), IoError> {
     let format = CenterlineFormat::from_path(path)
         .ok_or_else(|| IoError::UnknownFormat { path: path.into() })?;
-    write_atomic(path, |w| write_centerlines_to(w, format, branches, input))
+    write_atomic(path, |w| write_tree_to(w, format, tree, input))
 }
 
 /// Writes a centerline to any writer.
@@ -83,43 +83,59 @@ pub fn write_centerline_to(
     cl: &Centerline,
     input: &InputCounts,
 ) -> io::Result<()> {
-    write_centerlines_to(w, format, std::slice::from_ref(cl), input)
+    write_tree_to(w, format, &CenterlineTree::single(cl.clone()), input)
 }
 
-/// Writes centerlines (branches, all roots) to any writer.
-pub fn write_centerlines_to(
+/// Writes a centerline tree (or forest) to any writer.
+pub fn write_tree_to(
     w: &mut dyn Write,
     format: CenterlineFormat,
-    branches: &[Centerline],
+    tree: &CenterlineTree,
     input: &InputCounts,
 ) -> io::Result<()> {
-    for cl in branches {
+    let invalid = |message: &str| Err(io::Error::new(io::ErrorKind::InvalidInput, message));
+    for cl in &tree.branches {
         let n = cl.points.len();
         let lengths =
             [cl.radii.len(), cl.section_radii.len(), cl.arc_length.len(), cl.tangents.len()];
         if lengths.iter().any(|&l| l != n) {
-            let message = "centerline buffers differ in length";
-            return Err(io::Error::new(io::ErrorKind::InvalidInput, message));
+            return invalid("centerline buffers differ in length");
         }
     }
+    // Parents come before their children, so every child's junction is written first.
+    let parents_first = tree.parents.iter().enumerate().all(|(b, p)| p.iter().all(|&p| p < b));
+    if tree.parents.len() != tree.branches.len() || !parents_first {
+        return invalid("a branch's parent must be an earlier branch");
+    }
     match format {
-        CenterlineFormat::Csv => csv(w, branches),
-        CenterlineFormat::Ply => ply(w, branches),
-        CenterlineFormat::Json => json(w, branches, input),
-        CenterlineFormat::Swc => swc(w, branches),
-        CenterlineFormat::Obj => obj(w, branches),
+        CenterlineFormat::Csv => csv(w, tree),
+        CenterlineFormat::Ply => ply(w, tree),
+        CenterlineFormat::Json => json(w, tree, input),
+        CenterlineFormat::Swc => swc(w, tree),
+        CenterlineFormat::Obj => obj(w, &tree.branches),
     }
 }
 
-fn swc(w: &mut dyn Write, branches: &[Centerline]) -> io::Result<()> {
+/// A branch's parent as written: -1 for a root.
+fn parent_id(p: Option<usize>) -> i64 {
+    p.map_or(-1, |p| p as i64)
+}
+
+fn swc(w: &mut dyn Write, tree: &CenterlineTree) -> io::Result<()> {
     writeln!(w, "# lumen centerline: id type x y z radius parent")?;
-    let mut id = 0usize;
-    for cl in branches {
-        for (i, ([x, y, z], r)) in cl.points.iter().zip(&cl.radii).enumerate() {
+    let mut id = 0i64;
+    // The id of each branch's last point, for its children.
+    let mut last = vec![-1i64; tree.len()];
+    for (b, cl) in tree.branches.iter().enumerate() {
+        let parent = tree.parents[b];
+        let skip = usize::from(parent.is_some() && cl.len() > 1);
+        let mut before = parent.map_or(-1, |p| last[p]);
+        for ([x, y, z], r) in cl.points.iter().zip(&cl.radii).skip(skip) {
             id += 1;
-            let parent = if i == 0 { -1 } else { id as i64 - 1 };
-            writeln!(w, "{id} 0 {x} {y} {z} {r} {parent}")?;
+            writeln!(w, "{id} 0 {x} {y} {z} {r} {before}")?;
+            before = id;
         }
+        last[b] = before;
     }
     Ok(())
 }
@@ -142,65 +158,80 @@ fn obj(w: &mut dyn Write, branches: &[Centerline]) -> io::Result<()> {
     Ok(())
 }
 
-/// The parent of every branch written: they are all roots until trees come.
-const ROOT: i64 = -1;
-
-fn csv(w: &mut dyn Write, branches: &[Centerline]) -> io::Result<()> {
+fn csv(w: &mut dyn Write, tree: &CenterlineTree) -> io::Result<()> {
     writeln!(w, "x,y,z,radius,arc_length,section_radius,tx,ty,tz,branch,parent")?;
-    for (b, cl) in branches.iter().enumerate() {
+    for (b, cl) in tree.branches.iter().enumerate() {
+        let parent = parent_id(tree.parents[b]);
         for i in 0..cl.len() {
             let ([x, y, z], [tx, ty, tz]) = (cl.points[i], cl.tangents[i]);
             let (r, s, q) = (cl.radii[i], cl.arc_length[i], cl.section_radii[i]);
-            writeln!(w, "{x},{y},{z},{r},{s},{q},{tx},{ty},{tz},{b},{ROOT}")?;
+            writeln!(w, "{x},{y},{z},{r},{s},{q},{tx},{ty},{tz},{b},{parent}")?;
         }
     }
     Ok(())
 }
 
-fn ply(w: &mut dyn Write, branches: &[Centerline]) -> io::Result<()> {
-    let n: usize = branches.iter().map(|cl| cl.len()).sum();
-    let edges: usize = branches.iter().map(|cl| cl.len().saturating_sub(1)).sum();
+fn ply(w: &mut dyn Write, tree: &CenterlineTree) -> io::Result<()> {
+    let branches = &tree.branches;
+    let mut first = vec![0usize; branches.len() + 1];
+    for (b, cl) in branches.iter().enumerate() {
+        first[b + 1] = first[b] + cl.len();
+    }
+    // Within each branch, then each child's first point to its parent's last.
+    let mut edges: Vec<(usize, usize)> = Vec::new();
+    for (b, cl) in branches.iter().enumerate() {
+        edges.extend((first[b] + 1..first[b] + cl.len()).map(|i| (i - 1, i)));
+        if let Some(p) = tree.parents[b].filter(|&p| !branches[p].is_empty() && !cl.is_empty()) {
+            edges.push((first[p + 1] - 1, first[b]));
+        }
+    }
+    let n = first[branches.len()];
     let method = branches.first().map_or("none", |cl| cl.method.name());
     write!(
         w,
         "ply\nformat ascii 1.0\ncomment lumen centerline, method {method}\nelement vertex {n}\n\
 property double x\nproperty double y\nproperty double z\nproperty double radius\n\
 property double section_radius\nproperty int branch\n\
-element edge {edges}\nproperty int vertex1\nproperty int vertex2\nend_header\n",
+element edge {}\nproperty int vertex1\nproperty int vertex2\nend_header\n",
+        edges.len()
     )?;
     for (b, cl) in branches.iter().enumerate() {
         for (([x, y, z], r), q) in cl.points.iter().zip(&cl.radii).zip(&cl.section_radii) {
             writeln!(w, "{x} {y} {z} {r} {q} {b}")?;
         }
     }
-    let mut first = 0;
-    for cl in branches {
-        for i in first + 1..first + cl.len() {
-            writeln!(w, "{} {i}", i - 1)?;
-        }
-        first += cl.len();
+    for (a, b) in edges {
+        writeln!(w, "{a} {b}")?;
     }
     Ok(())
 }
 
-fn json(w: &mut dyn Write, branches: &[Centerline], input: &InputCounts) -> io::Result<()> {
-    let arrays = |cl: &Centerline| {
+fn json(w: &mut dyn Write, tree: &CenterlineTree, input: &InputCounts) -> io::Result<()> {
+    let branches = &tree.branches;
+    let arrays = |cl: &Centerline, parent: Option<usize>| {
         serde_json::json!({
             "points": cl.points,
             "radii": cl.radii,
             "section_radii": cl.section_radii,
             "arc_length": cl.arc_length,
             "tangents": cl.tangents,
-            "parent": ROOT,
+            "parent": parent_id(parent),
         })
     };
-    let mut value = branches.first().map_or(serde_json::json!({}), arrays);
+    let mut value = branches.first().map_or(serde_json::json!({}), |cl| arrays(cl, None));
     value.as_object_mut().expect("an object").remove("parent");
-    value["branches"] = branches.iter().map(arrays).collect();
+    value["branches"] = branches.iter().zip(&tree.parents).map(|(cl, &p)| arrays(cl, p)).collect();
+    value["junctions"] = tree
+        .junctions
+        .iter()
+        .map(|j| serde_json::json!({"point": j.point, "parent": j.parent, "children": j.children}))
+        .collect();
     value["summary"] = serde_json::json!({
-        "length": branches.iter().map(Centerline::length).sum::<f64>(),
-        "point_count": branches.iter().map(Centerline::len).sum::<usize>(),
+        "length": tree.length(),
+        "point_count": tree.point_count(),
         "branch_count": branches.len(),
+        "junction_count": tree.junctions.len(),
+        "cycles_cut": tree.cycles_cut,
         "method": branches.first().map_or("none", |cl| cl.method.name()),
         "input": { "vertices": input.vertices, "triangles": input.triangles },
     });

@@ -6,10 +6,10 @@ use std::cell::Cell;
 use std::fs;
 use std::path::{Path, PathBuf};
 
-use lumen_centerline::{Centerline, Method};
+use lumen_centerline::{Centerline, CenterlineTree, Method};
 use lumen_io::{
-    read_mesh, read_mesh_bytes, write_centerline, write_centerline_to, write_centerlines_to,
-    write_mesh, write_mesh_to, CenterlineFormat, Format, InputCounts, IoError, MeshEncoding,
+    read_mesh, read_mesh_bytes, write_centerline, write_centerline_to, write_mesh, write_mesh_to,
+    write_tree_to, CenterlineFormat, Format, InputCounts, IoError, MeshEncoding,
 };
 use lumen_mesh::Mesh;
 use proptest::prelude::*;
@@ -729,19 +729,32 @@ fn several_centerlines_are_branches_with_root_parents() {
     let (a, b) = (centerline(), centerline());
     let mut csv = Vec::new();
     let input = InputCounts::default();
-    write_centerlines_to(&mut csv, CenterlineFormat::Csv, &[a.clone(), b.clone()], &input).unwrap();
+    write_tree_to(
+        &mut csv,
+        CenterlineFormat::Csv,
+        &CenterlineTree::roots(vec![a.clone(), b.clone()]),
+        &input,
+    )
+    .unwrap();
     let csv = String::from_utf8(csv).unwrap();
     let branches: Vec<&str> = csv.lines().skip(1).map(|l| l.rsplit(',').nth(1).unwrap()).collect();
     assert_eq!(branches, ["0", "0", "0", "0", "0", "1", "1", "1", "1", "1"]);
     assert!(csv.lines().skip(1).all(|l| l.ends_with(",-1")));
     let mut ply = Vec::new();
-    write_centerlines_to(&mut ply, CenterlineFormat::Ply, &[a.clone(), b.clone()], &input).unwrap();
+    write_tree_to(
+        &mut ply,
+        CenterlineFormat::Ply,
+        &CenterlineTree::roots(vec![a.clone(), b.clone()]),
+        &input,
+    )
+    .unwrap();
     let ply = String::from_utf8(ply).unwrap();
     // Eight edges: four within each branch, none across.
     assert!(ply.contains("element vertex 10") && ply.contains("element edge 8"), "{ply}");
     assert!(!ply.lines().any(|l| l == "4 5"));
     let mut json = Vec::new();
-    write_centerlines_to(&mut json, CenterlineFormat::Json, &[a, b], &input).unwrap();
+    write_tree_to(&mut json, CenterlineFormat::Json, &CenterlineTree::roots(vec![a, b]), &input)
+        .unwrap();
     let json: serde_json::Value = serde_json::from_slice(&json).unwrap();
     assert_eq!(json["branches"].as_array().unwrap().len(), 2);
     assert_eq!(json["branches"][1]["parent"], -1);
@@ -908,7 +921,13 @@ fn centerline_swc_and_obj_hold_every_branch() {
     let (a, b) = (centerline(), centerline());
     let input = InputCounts::default();
     let mut swc = Vec::new();
-    write_centerlines_to(&mut swc, CenterlineFormat::Swc, &[a.clone(), b.clone()], &input).unwrap();
+    write_tree_to(
+        &mut swc,
+        CenterlineFormat::Swc,
+        &CenterlineTree::roots(vec![a.clone(), b.clone()]),
+        &input,
+    )
+    .unwrap();
     let rows: Vec<Vec<f64>> = String::from_utf8(swc)
         .unwrap()
         .lines()
@@ -924,7 +943,8 @@ fn centerline_swc_and_obj_hold_every_branch() {
         assert_eq!(r[5], a.radii[i % 5]);
     }
     let mut obj = Vec::new();
-    write_centerlines_to(&mut obj, CenterlineFormat::Obj, &[a, b], &input).unwrap();
+    write_tree_to(&mut obj, CenterlineFormat::Obj, &CenterlineTree::roots(vec![a, b]), &input)
+        .unwrap();
     let text = String::from_utf8(obj).unwrap();
     assert_eq!(text.lines().filter(|l| l.starts_with("v ")).count(), 10);
     let lines: Vec<&str> = text.lines().filter(|l| l.starts_with("l ")).collect();

@@ -4,8 +4,11 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use anyhow::{Context, Result};
-use lumen_centerline::{extract, extract_with_topology, CenterlineError, Inlet, Method, Options};
-use lumen_io::{read_mesh, write_centerlines, InputCounts};
+use lumen_centerline::{
+    extract_tree, extract_tree_with_topology, CenterlineError, CenterlineTree, Inlet, Method,
+    Options,
+};
+use lumen_io::{read_mesh, write_tree, InputCounts};
 use lumen_mesh::{repair, Components, RepairOptions, RepairReport, Topology};
 
 use crate::exit::BadInput;
@@ -118,12 +121,12 @@ pub fn run(args: Args) -> Result<()> {
         let (cls, pieces) = extract_pieces(&mesh, &options, args.largest).with_context(context)?;
         Ok((cls, Some(pieces)))
     };
-    let single = || extract_with_topology(&mesh, &topology, &options);
-    let (mut centerlines, pieces) = if args.largest && Components::build(&mesh).count() > 1 {
+    let single = || extract_tree_with_topology(&mesh, &topology, &options);
+    let (mut tree, pieces) = if args.largest && Components::build(&mesh).count() > 1 {
         split()?
     } else {
         match single() {
-            Ok(cl) => (vec![cl], None),
+            Ok(tree) => (tree, None),
             Err(CenterlineError::UnsupportedTopology { components, .. }) if components > 1 => {
                 split()?
             }
@@ -131,7 +134,7 @@ pub fn run(args: Args) -> Result<()> {
         }
     };
     if let Some(step) = args.step {
-        for cl in &mut centerlines {
+        for cl in &mut tree.branches {
             *cl = cl.resampled(step)?;
         }
     }
@@ -142,8 +145,7 @@ pub fn run(args: Args) -> Result<()> {
         .then(|| handles(&mesh, &topology))
         .filter(|&h| h > 0);
     progress.stage(format!("writing {}", output.display()));
-    write_centerlines(&output, &centerlines, &input)
-        .with_context(|| format!("writing {}", output.display()))?;
+    write_tree(&output, &tree, &input).with_context(|| format!("writing {}", output.display()))?;
     drop(progress);
     if let (Some(note), false) = (repaired_note, args.quiet) {
         eprintln!("{note}");
@@ -155,13 +157,18 @@ pub fn run(args: Args) -> Result<()> {
         );
     }
     if !args.quiet {
+        let branches = match tree.len() {
+            1 => String::new(),
+            n => format!("{n} branches, {} junctions, ", tree.junctions.len()),
+        };
         let what = match &pieces {
-            None => format!("{} points", centerlines[0].len()),
+            None => format!("{branches}{} points", tree.point_count()),
             Some(p) => format!(
-                "{} centerlines of {} pieces ({} points; pieces of {} triangles; {} tiny skipped)",
-                centerlines.len(),
+                "{} centerlines of {} pieces ({branches}{} points; pieces of {} triangles; {} tiny \
+                 skipped)",
+                p.sizes.len(),
                 p.sizes.len() + p.tiny,
-                centerlines.iter().map(|c| c.len()).sum::<usize>(),
+                tree.point_count(),
                 p.sizes.iter().map(|s| s.to_string()).collect::<Vec<_>>().join(", "),
                 p.tiny
             ),
@@ -169,7 +176,7 @@ pub fn run(args: Args) -> Result<()> {
         println!(
             "{}: {what}, length {:.3}, method {}, in {:.0} ms -> {}",
             args.mesh.display(),
-            centerlines.iter().map(|c| c.length()).sum::<f64>(),
+            tree.length(),
             args.method,
             start.elapsed().as_secs_f64() * 1e3,
             output.display()
@@ -206,7 +213,7 @@ fn extract_pieces(
     mesh: &lumen_mesh::Mesh,
     options: &Options,
     largest: bool,
-) -> Result<(Vec<lumen_centerline::Centerline>, Pieces)> {
+) -> Result<(CenterlineTree, Pieces)> {
     let mut pieces = Components::build(mesh).pieces(mesh);
     let biggest = pieces.first().map_or(0, |p| p.face_count());
     let count = pieces.len();
@@ -215,15 +222,15 @@ fn extract_pieces(
     if largest {
         pieces.truncate(1);
     }
-    let mut centerlines = Vec::with_capacity(pieces.len());
+    let mut forest = CenterlineTree::roots(Vec::new());
     for (i, piece) in pieces.iter().enumerate() {
-        let cl = extract(piece, options).with_context(|| {
+        let tree = extract_tree(piece, options).with_context(|| {
             format!("piece {} of {count} ({} triangles)", i + 1, piece.face_count())
         })?;
-        centerlines.push(cl);
+        forest.append(tree);
     }
     let sizes = pieces.iter().map(|p| p.face_count()).collect();
-    Ok((centerlines, Pieces { sizes, tiny }))
+    Ok((forest, Pieces { sizes, tiny }))
 }
 
 /// What a repair changed, in one line.

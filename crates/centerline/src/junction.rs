@@ -1,0 +1,155 @@
+//! Where branches meet: the junction point from the branches' own axes, and the branches
+//! trimmed back to it.
+
+use glam::{DMat3, DVec3};
+
+use crate::planar::RawLine;
+
+/// The point nearest (least squares) to the axes of a parent and its children near the fork,
+/// or `None` when the axes are too near parallel to pin it down.
+///
+/// The front splits past the fork itself, where the two children's walls part (for children
+/// of radius r at half-angle α, r / sin α beyond it), and the parent's last sections there
+/// span both children. The junction is instead taken where the branches' axes meet: each
+/// axis is a line through its branch's points a little way from the split (the parent's from
+/// 2 to 5 radii before its end, each child's from 0.5 to 3.5 radii after its start).
+pub(crate) fn junction_point(parent: &RawLine, children: &[&RawLine]) -> Option<DVec3> {
+    let mut lines = vec![axis(parent, true)?];
+    for child in children {
+        lines.push(axis(child, false)?);
+    }
+    // Σ (I - d dᵀ) J = Σ (I - d dᵀ) c over the lines (c, d).
+    let (mut m, mut rhs) = (DMat3::ZERO, DVec3::ZERO);
+    for &(c, d) in &lines {
+        let p = DMat3::IDENTITY - outer(d, d);
+        m += p;
+        rhs += p * c;
+    }
+    // Parallel axes leave the system singular along them.
+    let scale = m.col(0).length() + m.col(1).length() + m.col(2).length();
+    if m.determinant().abs() < 1e-6 * scale.powi(3) {
+        return None;
+    }
+    Some(m.inverse() * rhs)
+}
+
+/// A branch's axis near one of its ends (`at_end`: the last point, else the first): the
+/// mean of its inner points in the window and the direction from the nearer half's mean to
+/// the farther half's, pointing away from that end.
+fn axis(line: &RawLine, at_end: bool) -> Option<(DVec3, DVec3)> {
+    let n = line.points.len();
+    if n < 4 {
+        return None;
+    }
+    let inner: Vec<usize> = if at_end { (1..n - 1).rev().collect() } else { (1..n - 1).collect() };
+    let r = median(inner.iter().map(|&i| line.radii[i]).collect());
+    let (lo, hi) = if at_end { (2.0 * r, 5.0 * r) } else { (0.5 * r, 3.5 * r) };
+    let from = if at_end { line.points[n - 1] } else { line.points[0] };
+    let mut window: Vec<DVec3> = Vec::new();
+    let mut s = 0.0;
+    let mut prev = from;
+    for &i in &inner {
+        s += line.points[i].distance(prev);
+        prev = line.points[i];
+        if s >= lo && s <= hi {
+            window.push(line.points[i]);
+        }
+    }
+    // A short branch: all of it.
+    if window.len() < 4 {
+        window = inner.iter().map(|&i| line.points[i]).collect();
+    }
+    if window.len() < 2 {
+        return None;
+    }
+    let half = window.len() / 2;
+    let mean = |ps: &[DVec3]| ps.iter().copied().sum::<DVec3>() / ps.len() as f64;
+    let d = (mean(&window[half..]) - mean(&window[..half])).try_normalize()?;
+    Some((mean(&window), d))
+}
+
+/// Trims a parent's end and its children's starts back to the junction `j` and joins them
+/// there. From the junction's side, each branch loses its points while they are nearer `j`
+/// than its own radius or than the split was (the front's last piece before it), or while
+/// their sections are much wider than the branch's median (sections across the fork, which
+/// span several branches); the parent also its points at or beyond `j` along its axis, each
+/// child those behind it. The junction takes the radius of the nearest point kept and the
+/// wall-search seeds of the parent's last section.
+pub(crate) fn join(parent: &mut RawLine, children: &mut [&mut RawLine], j: DVec3) {
+    let n = parent.points.len();
+    let seeds = parent.walls.last().cloned().unwrap_or_default();
+    let reach = parent.points[n - 1].distance(j);
+    let d = parent_direction(parent, j);
+    let kept = trimmed(parent, j, reach, true, |p| (p - j).dot(d) < 0.0);
+    truncate(parent, 0..kept);
+    let r = parent.radii.last().copied().unwrap_or(0.0);
+    parent.points.push(j);
+    parent.radii.push(r);
+    parent.walls.push(seeds.clone());
+    for child in children.iter_mut() {
+        let n = child.points.len();
+        let away = child.points[n - 1] - j;
+        let dropped = n - trimmed(child, j, reach, false, |p| (p - j).dot(away) > 0.0);
+        truncate(child, dropped..n);
+        let r = child.radii.first().copied().unwrap_or(0.0);
+        child.points.insert(0, j);
+        child.radii.insert(0, r);
+        child.walls.insert(0, seeds.clone());
+    }
+}
+
+/// How many of a branch's points to keep, counted from its far end: its junction end
+/// (`at_end`: the last point, else the first) goes, and so does each point from there on
+/// while it is near `j`, on the wrong side of it or across the fork.
+fn trimmed(
+    line: &RawLine,
+    j: DVec3,
+    reach: f64,
+    at_end: bool,
+    on_side: impl Fn(DVec3) -> bool,
+) -> usize {
+    let n = line.points.len();
+    let inner = &line.radii[1..(n - 1).max(1)];
+    let median_r = median(inner.to_vec());
+    let near = median_r.max(reach);
+    let order: Vec<usize> = if at_end { (1..n - 1).rev().collect() } else { (1..n - 1).collect() };
+    let mut dropped = 1;
+    for i in order {
+        let p = line.points[i];
+        if p.distance(j) < near || !on_side(p) || line.radii[i] > WIDE * median_r {
+            dropped += 1;
+        } else {
+            break;
+        }
+    }
+    n - dropped
+}
+
+/// A section this many times the branch's median radius spans more than the branch.
+const WIDE: f64 = 1.25;
+
+fn truncate(line: &mut RawLine, keep: std::ops::Range<usize>) {
+    line.points = line.points[keep.clone()].to_vec();
+    line.radii = line.radii[keep.clone()].to_vec();
+    line.walls = line.walls[keep].to_vec();
+}
+
+/// The parent's direction of travel into the junction.
+fn parent_direction(parent: &RawLine, j: DVec3) -> DVec3 {
+    axis(parent, true)
+        .map(|(_, d)| -d)
+        .or_else(|| (j - parent.points[0]).try_normalize())
+        .unwrap_or(DVec3::Z)
+}
+
+fn outer(a: DVec3, b: DVec3) -> DMat3 {
+    DMat3::from_cols(a * b.x, a * b.y, a * b.z)
+}
+
+fn median(mut v: Vec<f64>) -> f64 {
+    if v.is_empty() {
+        return 0.0;
+    }
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}

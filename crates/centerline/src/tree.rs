@@ -1,0 +1,76 @@
+//! The result for a branching surface: centerlines joined at junctions.
+
+use crate::Centerline;
+
+/// Centerlines joined into a tree, or several trees (a forest: one per piece of a mesh).
+///
+/// A branch starts where its parent ends, at a junction (its first point is the junction's
+/// point); a root starts at an inlet. A non-branching tube is one root branch.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CenterlineTree {
+    /// The branches, every parent before its children.
+    pub branches: Vec<Centerline>,
+    /// The branch each branch leaves from; `None` for a root.
+    pub parents: Vec<Option<usize>>,
+    /// Where branches meet.
+    pub junctions: Vec<Junction>,
+    /// Cycles of the surface (handles) cut to make it a tree.
+    pub cycles_cut: usize,
+}
+
+/// A point where a branch ends and its children start.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Junction {
+    /// The junction's position: the last point of `parent` and the first of each child.
+    pub point: [f64; 3],
+    /// The branch that ends here.
+    pub parent: usize,
+    /// The branches that start here.
+    pub children: Vec<usize>,
+}
+
+impl CenterlineTree {
+    /// A tree of one branch.
+    pub fn single(centerline: Centerline) -> Self {
+        Self::roots(vec![centerline])
+    }
+
+    /// A forest of unconnected branches, each a root.
+    pub fn roots(branches: Vec<Centerline>) -> Self {
+        let parents = vec![None; branches.len()];
+        Self { branches, parents, junctions: Vec::new(), cycles_cut: 0 }
+    }
+
+    /// Appends the branches of `other` as further trees of this forest.
+    pub fn append(&mut self, other: CenterlineTree) {
+        let offset = self.branches.len();
+        self.branches.extend(other.branches);
+        self.parents.extend(other.parents.into_iter().map(|p| p.map(|p| p + offset)));
+        self.junctions.extend(other.junctions.into_iter().map(|j| Junction {
+            point: j.point,
+            parent: j.parent + offset,
+            children: j.children.into_iter().map(|c| c + offset).collect(),
+        }));
+        self.cycles_cut += other.cycles_cut;
+    }
+
+    /// Number of branches.
+    pub fn len(&self) -> usize {
+        self.branches.len()
+    }
+
+    /// Whether it has no branches.
+    pub fn is_empty(&self) -> bool {
+        self.branches.is_empty()
+    }
+
+    /// Total length of all branches.
+    pub fn length(&self) -> f64 {
+        self.branches.iter().map(Centerline::length).sum()
+    }
+
+    /// Points in all branches (a junction counts once per branch it is on).
+    pub fn point_count(&self) -> usize {
+        self.branches.iter().map(Centerline::len).sum()
+    }
+}
