@@ -5,7 +5,7 @@ use lumen_mesh::{Components, Csr, Mesh, Topology, VertexId};
 use rayon::prelude::*;
 
 use crate::front_tree::{front_tree, FrontTree};
-use crate::junction::{join, junction_point};
+use crate::junction::{join, junction};
 use crate::planar::{finish, refine, End, RawLine};
 use crate::{
     centroid_centerline, end_sections, far_ends, planar_centerline, sections, Centerline,
@@ -218,12 +218,7 @@ fn branch_tree(
         let mut taken: Vec<RawLine> =
             children.iter().map(|&c| std::mem::take(&mut raws[c])).collect();
         let refs: Vec<&RawLine> = taken.iter().collect();
-        let point = junction_point(&raws[p], &refs)
-            .filter(|j| {
-                j.distance(raws[p].points[raws[p].points.len() - 1])
-                    < 3.0 * raws[p].radii.iter().copied().fold(0.0, f64::max)
-            })
-            .unwrap_or(raws[p].points[raws[p].points.len() - 1]);
+        let point = junction(mesh, topology, &raws[p], &refs);
         let mut muts: Vec<&mut RawLine> = taken.iter_mut().collect();
         join(&mut raws[p], &mut muts, point);
         for (&c, raw) in children.iter().zip(taken) {

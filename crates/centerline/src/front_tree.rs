@@ -190,6 +190,12 @@ pub(crate) fn front_tree(
             }
         };
     }
+    let mut children = vec![0u32; nodes];
+    for &p in &parent {
+        if p != NONE {
+            children[p as usize] += 1;
+        }
+    }
     let mut keep = vec![false; nodes];
     let mut kept_children = vec![0u32; nodes];
     for d in 0..nodes {
@@ -198,6 +204,8 @@ pub(crate) fn front_tree(
             node_level[d] == 0
         } else if !keep[p as usize] {
             false
+        } else if children[p as usize] == 1 {
+            true
         } else if reaches[d] && height[d] + 1 >= MIN_OUTLET_LEVELS {
             true
         } else {

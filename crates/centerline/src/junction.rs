@@ -2,8 +2,29 @@
 //! trimmed back to it.
 
 use glam::{DMat3, DVec3};
+use lumen_mesh::{Mesh, Topology};
 
+use crate::inscribed::wall_distance;
 use crate::planar::RawLine;
+
+/// The junction of a parent and its children: where their axes meet, if that is near the
+/// split and well inside the parent (at least half its radius from the nearest wall vertex:
+/// the axes of real branches meet in the parent's lumen); else the first of the front's last
+/// piece before the split and the parent's points back from there that is.
+pub(crate) fn junction(
+    mesh: &Mesh,
+    topology: &Topology,
+    parent: &RawLine,
+    children: &[&RawLine],
+) -> DVec3 {
+    let n = parent.points.len();
+    let split = parent.points[n - 1];
+    let r = median(parent.radii[1..(n - 1).max(1)].to_vec());
+    let seeds = parent.walls.last().map_or(&[][..], Vec::as_slice);
+    let inside = |j: &DVec3| wall_distance(mesh, topology, *j, seeds.iter().copied()) >= 0.5 * r;
+    let axes = junction_point(parent, children).filter(|j| j.distance(split) < 3.0 * r);
+    axes.into_iter().chain(parent.points.iter().rev().copied()).find(inside).unwrap_or(split)
+}
 
 /// The point nearest (least squares) to the axes of a parent and its children near the fork,
 /// or `None` when the axes are too near parallel to pin it down.
@@ -13,7 +34,7 @@ use crate::planar::RawLine;
 /// span both children. The junction is instead taken where the branches' axes meet: each
 /// axis is a line through its branch's points a little way from the split (the parent's from
 /// 2 to 5 radii before its end, each child's from 0.5 to 3.5 radii after its start).
-pub(crate) fn junction_point(parent: &RawLine, children: &[&RawLine]) -> Option<DVec3> {
+fn junction_point(parent: &RawLine, children: &[&RawLine]) -> Option<DVec3> {
     let mut lines = vec![axis(parent, true)?];
     for child in children {
         lines.push(axis(child, false)?);

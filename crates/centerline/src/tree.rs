@@ -69,6 +69,41 @@ impl CenterlineTree {
         self.branches.iter().map(Centerline::length).sum()
     }
 
+    /// The branches from a root to the leaf farthest from it along the tree, in order: the
+    /// end-to-end path of a tube with side branches.
+    pub fn trunk(&self) -> Vec<usize> {
+        let mut reach = vec![0.0; self.len()];
+        for b in 0..self.len() {
+            reach[b] = self.parents[b].map_or(0.0, |p| reach[p]) + self.branches[b].length();
+        }
+        let Some(mut b) = (0..self.len()).max_by(|&x, &y| reach[x].total_cmp(&reach[y])) else {
+            return Vec::new();
+        };
+        let mut path = vec![b];
+        while let Some(p) = self.parents[b] {
+            path.push(p);
+            b = p;
+        }
+        path.reverse();
+        path
+    }
+
+    /// The branches of [`CenterlineTree::trunk`] joined into one centerline (each junction
+    /// once).
+    pub fn trunk_centerline(&self) -> Option<Centerline> {
+        let path = self.trunk();
+        let first = self.branches.get(*path.first()?)?;
+        let (mut points, mut radii, mut section_radii) = (Vec::new(), Vec::new(), Vec::new());
+        for (k, &b) in path.iter().enumerate() {
+            let cl = &self.branches[b];
+            let skip = usize::from(k > 0);
+            points.extend_from_slice(cl.points.get(skip..).unwrap_or_default());
+            radii.extend_from_slice(cl.radii.get(skip..).unwrap_or_default());
+            section_radii.extend_from_slice(cl.section_radii.get(skip..).unwrap_or_default());
+        }
+        Some(Centerline::with_section_radii(points, radii, section_radii, first.method))
+    }
+
     /// Points in all branches (a junction counts once per branch it is on).
     pub fn point_count(&self) -> usize {
         self.branches.iter().map(Centerline::len).sum()

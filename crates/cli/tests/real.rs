@@ -3,7 +3,7 @@
 use std::path::PathBuf;
 
 use glam::DVec3;
-use lumen_centerline::{extract, Method, Options};
+use lumen_centerline::{extract, extract_tree, CenterlineTree, Method, Options};
 
 fn real(name: &str) -> Option<PathBuf> {
     let dir = std::env::var_os("LUMEN_REAL_DATA").map(PathBuf::from).unwrap_or_else(|| {
@@ -50,37 +50,54 @@ fn descending_colon_centerline_stays_inside_away_from_the_wall() {
     let Some(path) = real("gca00020_colon_descending_DSJ-SF-.ply") else { return };
     let mesh = lumen_io::read_mesh(&path).unwrap();
     let cl = extract(&mesh, &Options::default()).unwrap();
-    let pos = |v: u32| DVec3::from(mesh.positions[v as usize].map(f64::from));
-    let tri: Vec<[DVec3; 3]> = mesh.triangles.iter().map(|t| t.map(pos)).collect();
-    // For the inside test the open ends are capped by fans around their centroids.
-    let mut capped = tri.clone();
-    for lp in lumen_mesh::Topology::build(&mesh).unwrap().boundary_loops().iter() {
-        let c = lp.iter().map(|v| pos(v.0)).sum::<DVec3>() / lp.len() as f64;
-        for k in 0..lp.len() {
-            capped.push([c, pos(lp[k].0), pos(lp[(k + 1) % lp.len()].0)]);
-        }
-    }
+    let tri = triangles(&mesh);
+    let inside = Inside::new(&mesh);
     let last = cl.len() - 1;
     for (i, p) in cl.points.iter().map(|&p| DVec3::from(p)).enumerate() {
-        // The end points lie on the caps. A ray through an edge may count twice, so several
-        // directions vote.
+        // The end points lie on the caps.
         if i != 0 && i != last {
-            let directions = [
-                DVec3::new(0.3, 0.5, 0.81),
-                DVec3::new(-0.7, 0.2, 0.68),
-                DVec3::new(0.1, -0.9, 0.42),
-                DVec3::new(0.8, 0.6, -0.1),
-                DVec3::new(-0.2, -0.3, -0.93),
-            ];
-            let inside = directions
-                .iter()
-                .filter(|d| capped.iter().filter(|t| ray_hits(p, **d, t)).count() % 2 == 1)
-                .count();
-            assert!(inside >= 3, "point {i} {p:?} is outside ({inside} of 5 rays)");
+            assert!(inside.contains(p), "point {i} {p:?} is outside");
         }
         let wall = tri.iter().map(|t| point_triangle_distance(p, t)).fold(f64::INFINITY, f64::min);
         let local = cl.section_radii[i];
         assert!(wall >= 0.25 * local, "point {i}: {wall} from the wall, local radius {local}");
+    }
+}
+
+fn triangles(mesh: &lumen_mesh::Mesh) -> Vec<[DVec3; 3]> {
+    let pos = |v: u32| DVec3::from(mesh.positions[v as usize].map(f64::from));
+    mesh.triangles.iter().map(|t| t.map(pos)).collect()
+}
+
+/// Inside a surface, its open ends capped by fans around their centroids.
+struct Inside {
+    capped: Vec<[DVec3; 3]>,
+}
+
+impl Inside {
+    fn new(mesh: &lumen_mesh::Mesh) -> Self {
+        let pos = |v: u32| DVec3::from(mesh.positions[v as usize].map(f64::from));
+        let mut capped = triangles(mesh);
+        for lp in lumen_mesh::Topology::build(mesh).unwrap().boundary_loops().iter() {
+            let c = lp.iter().map(|v| pos(v.0)).sum::<DVec3>() / lp.len() as f64;
+            for k in 0..lp.len() {
+                capped.push([c, pos(lp[k].0), pos(lp[(k + 1) % lp.len()].0)]);
+            }
+        }
+        Self { capped }
+    }
+
+    /// Ray parity; a ray through an edge may count twice, so five directions vote.
+    fn contains(&self, p: DVec3) -> bool {
+        let directions = [
+            DVec3::new(0.3, 0.5, 0.81),
+            DVec3::new(-0.7, 0.2, 0.68),
+            DVec3::new(0.1, -0.9, 0.42),
+            DVec3::new(0.8, 0.6, -0.1),
+            DVec3::new(-0.2, -0.3, -0.93),
+        ];
+        let odd = |d: &DVec3| self.capped.iter().filter(|t| ray_hits(p, *d, t)).count() % 2 == 1;
+        directions.iter().filter(|d| odd(d)).count() >= 3
     }
 }
 
@@ -167,15 +184,11 @@ fn closed_intestines_run_between_the_midlines_ends() {
         assert!(out.status.success(), "{surface}: {}", String::from_utf8_lossy(&out.stderr));
         let warned = String::from_utf8_lossy(&out.stderr).contains("1 handle(s)");
         assert_eq!(warned, handle, "{surface}: {}", String::from_utf8_lossy(&out.stderr));
-        let points: Vec<DVec3> = std::fs::read_to_string(&csv)
-            .unwrap()
-            .lines()
-            .skip(1)
-            .map(|l| {
-                let v: Vec<f64> = l.split(',').take(3).map(|x| x.parse().unwrap()).collect();
-                DVec3::new(v[0], v[1], v[2])
-            })
-            .collect();
+        // Side pouches make a tree; the trunk is the tube end to end.
+        let mesh = lumen_io::read_mesh(&mesh_path).unwrap();
+        let tree = extract_tree(&mesh, &Options::default()).unwrap();
+        let trunk = tree.trunk_centerline().unwrap();
+        let points: Vec<DVec3> = trunk.points.iter().map(|&p| DVec3::from(p)).collect();
         // Its two ends at the midline's two ends (within 2 cm), its length within 15%.
         let (a, b) = (reference[0], *reference.last().unwrap());
         let (p, q) = (points[0], *points.last().unwrap());
@@ -183,5 +196,47 @@ fn closed_intestines_run_between_the_midlines_ends() {
         assert!(ends < 20.0, "{surface}: ends {ends} mm from the midline's");
         let ratio = polyline_length(&points) / polyline_length(&reference);
         assert!((0.85..1.15).contains(&ratio), "{surface}: length ratio {ratio}");
+    }
+}
+
+/// Every point of a tree inside its surface, and one end of a branch at each boundary loop
+/// (within the loop's mean radius of its centroid).
+fn check_tree(mesh: &lumen_mesh::Mesh, tree: &CenterlineTree) {
+    let inside = Inside::new(mesh);
+    for (b, cl) in tree.branches.iter().enumerate() {
+        let n = cl.len();
+        for (i, p) in cl.points.iter().enumerate() {
+            // Ends at an open boundary lie on its cap.
+            let at_loop = (i == 0 && tree.parents[b].is_none()) || i + 1 == n;
+            assert!(at_loop || inside.contains(DVec3::from(*p)), "branch {b} point {i} {p:?}");
+        }
+    }
+    let ends: Vec<DVec3> = (0..tree.len())
+        .flat_map(|b| {
+            let cl = &tree.branches[b];
+            let first = tree.parents[b].is_none().then(|| cl.points[0]);
+            first.into_iter().chain(cl.points.last().copied())
+        })
+        .map(DVec3::from)
+        .collect();
+    let pos = |v: lumen_mesh::VertexId| DVec3::from(mesh.position(v).map(f64::from));
+    for (k, lp) in lumen_mesh::Topology::build(mesh).unwrap().boundary_loops().iter().enumerate() {
+        let c = lp.iter().map(|&v| pos(v)).sum::<DVec3>() / lp.len() as f64;
+        let r = lp.iter().map(|&v| pos(v).distance(c)).sum::<f64>() / lp.len() as f64;
+        let near = ends.iter().map(|e| e.distance(c)).fold(f64::INFINITY, f64::min);
+        assert!(near < r, "loop {k}: nearest branch end {near} from it, radius {r}");
+    }
+}
+
+/// Gmsh's vessel trees: a branch ends at each of their open ends.
+#[test]
+fn vessel_trees_have_a_branch_end_at_every_open_end() {
+    for (name, loops) in [("gmsh_cerebral_tree.ply", 9), ("gmsh_aorta_patientBIG.ply", 7)] {
+        let Some(path) = real(name) else { return };
+        let mesh = lumen_io::read_mesh(&path).unwrap();
+        let tree = extract_tree(&mesh, &Options::default()).unwrap();
+        let leaves = (0..tree.len()).filter(|&b| !tree.parents.contains(&Some(b))).count();
+        assert_eq!(leaves, loops - 1, "{name}: one leaf per outlet");
+        check_tree(&mesh, &tree);
     }
 }
