@@ -18,7 +18,7 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Extract the centerline of a tubular mesh (PLY, STL, OBJ).
+    /// Extract the centerline of a tubular mesh (PLY, STL, OBJ, VTK, VTP).
     Extract(cmd::extract::Args),
     /// Describe a mesh: counts, boundary loops, components, non-manifold edges, bounding box.
     Info(cmd::info::Args),

@@ -26,8 +26,8 @@ pub enum IoError {
     },
     /// The extension names no format this crate reads or writes.
     #[error(
-        "{}: unknown format (expected .ply, .stl or .obj, each optionally .gz; .csv, .ply, \
-         .json, .swc or .obj for centerlines)",
+        "{}: unknown format (expected .ply, .stl, .obj, .vtk or .vtp, each optionally .gz; \
+         .csv, .ply, .json, .swc or .obj for centerlines)",
         path.display()
     )]
     UnknownFormat {
@@ -119,6 +119,30 @@ pub enum IoError {
         /// The length read.
         count: i64,
     },
+    /// A VTK file (legacy or XML) is malformed: a bad keyword, attribute, number, tag or
+    /// data array. The line counts newline bytes before the offset, binary data included.
+    #[error("line {line} (byte {offset}): {message}")]
+    Malformed {
+        /// 1-based line number.
+        line: u64,
+        /// Byte offset of the offending token, tag or data.
+        offset: u64,
+        /// What is wrong.
+        message: String,
+    },
+    /// A VTK cell refers to a point that does not exist (negative or past the end).
+    #[error("{section} cell {cell} refers to point {point}, but there are {point_count} points")]
+    CellOutOfRange {
+        /// The cells' section as the file names it: `POLYGONS`, `TRIANGLE_STRIPS`, `LINES`,
+        /// `VERTICES` or `CELLS` (legacy); `Polys`, `Strips`, `Lines` or `Verts` (XML).
+        section: &'static str,
+        /// Index of the cell in its section, counting on across XML pieces.
+        cell: u64,
+        /// The index as written (local to its piece in XML).
+        point: i64,
+        /// How many points the file (or piece) declares.
+        point_count: u64,
+    },
     /// Valid in its format, but a feature this reader does not handle.
     #[error("line {line}: unsupported: {feature}")]
     Unsupported {
@@ -143,5 +167,20 @@ impl IoError {
 
     pub(crate) fn header(line: u64, message: impl Into<String>) -> Self {
         Self::Header { line, message: message.into() }
+    }
+
+    /// A [`IoError::Malformed`] at `offset` in `bytes`, its line counted here: only errors pay
+    /// for the count.
+    pub(crate) fn malformed(bytes: &[u8], offset: usize, message: impl Into<String>) -> Self {
+        Self::Malformed {
+            line: crate::text::line_at(bytes, offset),
+            offset: offset as u64,
+            message: message.into(),
+        }
+    }
+
+    /// A [`IoError::Unsupported`] for the line holding `offset` in `bytes`.
+    pub(crate) fn unsupported(bytes: &[u8], offset: usize, feature: impl Into<String>) -> Self {
+        Self::Unsupported { line: crate::text::line_at(bytes, offset), feature: feature.into() }
     }
 }

@@ -1,13 +1,18 @@
 //! Reading triangle meshes and writing centerlines for lumen.
 //!
-//! [`read_mesh`] loads PLY (ASCII and binary of either byte order), STL (binary and ASCII)
-//! and OBJ into a [`lumen_mesh::Mesh`], choosing the format by extension. Files of 64 KiB
-//! and more are memory-mapped ([`FileBytes`]), and the binary PLY layout nearly every tool
-//! writes (`float x y z`, `list uchar int vertex_indices`) is decoded in bulk. STL's
-//! per-triangle corners are welded into shared vertices by exact position. Every problem
-//! with the input is an [`IoError`] naming the line, byte offset or element index where it
-//! was found; bad input never panics, and no header count is trusted for an allocation
-//! before it is checked against the bytes that remain.
+//! [`read_mesh`] loads PLY (ASCII and binary of either byte order), STL (binary and ASCII),
+//! OBJ, legacy VTK (`.vtk`, ASCII and binary) and VTK XML PolyData (`.vtp`: ASCII, base64,
+//! appended, zlib-compressed) into a [`lumen_mesh::Mesh`], choosing the format by
+//! extension. Files of 64 KiB and more are memory-mapped ([`FileBytes`]), and the binary
+//! PLY layout nearly every tool writes (`float x y z`, `list uchar int vertex_indices`) is
+//! decoded in bulk. STL's per-triangle corners are welded into shared vertices by exact
+//! position. Every problem with the input is an [`IoError`] naming the line, byte offset or
+//! element index where it was found; bad input never panics, and no header count is trusted
+//! for an allocation before it is checked against the bytes that remain.
+//!
+//! [`read_polydata`] reads a VTK file whole into a [`PolyData`]: points, vertex, line,
+//! polygon and strip cells as flat groups, and named point arrays, as VMTK's and Gmsh's
+//! centerlines (`.vtp`, `.vtk`) carry their radii.
 //!
 //! On the way out, [`write_mesh`] and [`write_centerline`] write atomically (temporary file,
 //! then rename) in the format the extension names: PLY, STL or OBJ for meshes; CSV, PLY or
@@ -40,6 +45,7 @@ mod ply;
 mod read;
 mod stl;
 mod text;
+mod vtk;
 mod weld;
 mod write_centerline;
 mod write_mesh;
@@ -48,6 +54,8 @@ pub use atomic::write_atomic;
 pub use error::{IoError, GZIP_RATIO};
 pub use mmap::FileBytes;
 pub use read::{read_mesh, read_mesh_bytes, Format};
+pub use vtk::polydata::{DataArray, PolyData};
+pub use vtk::{read_polydata, read_polydata_bytes};
 pub use write_centerline::{
     write_centerline, write_centerline_to, write_centerlines, write_centerlines_to,
     CenterlineFormat, InputCounts,

@@ -17,15 +17,26 @@ pub enum Format {
     Stl,
     /// Wavefront OBJ.
     Obj,
+    /// Legacy VTK: `POLYDATA` or `UNSTRUCTURED_GRID`, ASCII or binary.
+    Vtk,
+    /// VTK XML PolyData, any encoding VTK writes.
+    Vtp,
 }
 
 impl Format {
-    /// The format named by a path's extension (`.ply`, `.stl`, `.obj`, any case), also
-    /// under a `.gz`.
+    /// The format named by a path's extension (`.ply`, `.stl`, `.obj`, `.vtk`, `.vtp`, any
+    /// case), also under a `.gz`.
     pub fn from_path(path: &Path) -> Option<Self> {
         let path = if gzipped(path) { Path::new(path.file_stem()?) } else { path };
         let ext = path.extension()?.to_str()?;
-        [("ply", Self::Ply), ("stl", Self::Stl), ("obj", Self::Obj)]
+        let formats = [
+            ("ply", Self::Ply),
+            ("stl", Self::Stl),
+            ("obj", Self::Obj),
+            ("vtk", Self::Vtk),
+            ("vtp", Self::Vtp),
+        ];
+        formats
             .into_iter()
             .find(|(name, _)| ext.eq_ignore_ascii_case(name))
             .map(|(_, format)| format)
@@ -37,11 +48,33 @@ impl Format {
 pub fn read_mesh(path: &Path) -> Result<Mesh, IoError> {
     let format =
         Format::from_path(path).ok_or_else(|| IoError::UnknownFormat { path: path.into() })?;
+    read_mesh_bytes(&bytes_of(path)?, format)
+}
+
+/// A file's bytes: mapped or read, or inflated if it is `.gz`.
+pub(crate) fn bytes_of(path: &Path) -> Result<Bytes, IoError> {
     let bytes = FileBytes::open(path)?;
     if gzipped(path) {
-        return read_mesh_bytes(&inflate(&bytes, path)?, format);
+        return Ok(Bytes::Inflated(inflate(&bytes, path)?));
     }
-    read_mesh_bytes(&bytes, format)
+    Ok(Bytes::File(bytes))
+}
+
+/// What [`bytes_of`] gives.
+pub(crate) enum Bytes {
+    File(FileBytes),
+    Inflated(Vec<u8>),
+}
+
+impl std::ops::Deref for Bytes {
+    type Target = [u8];
+
+    fn deref(&self) -> &[u8] {
+        match self {
+            Self::File(f) => f,
+            Self::Inflated(v) => v,
+        }
+    }
 }
 
 fn gzipped(path: &Path) -> bool {
@@ -70,6 +103,8 @@ pub fn read_mesh_bytes(bytes: &[u8], format: Format) -> Result<Mesh, IoError> {
         Format::Ply => crate::ply::read_ply(bytes),
         Format::Stl => crate::stl::read_stl(bytes),
         Format::Obj => crate::obj::read_obj(bytes),
+        Format::Vtk => crate::vtk::read_vtk_mesh(bytes),
+        Format::Vtp => crate::vtk::read_vtp_mesh(bytes),
     }
 }
 
@@ -101,6 +136,8 @@ mod tests {
         assert_eq!(Format::from_path(Path::new("b.Stl")), Some(Format::Stl));
         assert_eq!(Format::from_path(Path::new("b.obj")), Some(Format::Obj));
         assert_eq!(Format::from_path(Path::new("b.off")), None);
+        assert_eq!(Format::from_path(Path::new("b.VTK")), Some(Format::Vtk));
+        assert_eq!(Format::from_path(Path::new("b.vtp.gz")), Some(Format::Vtp));
         assert_eq!(Format::from_path(Path::new("c.ply.GZ")), Some(Format::Ply));
         assert_eq!(Format::from_path(Path::new("c.gz")), None);
         assert_eq!(Format::from_path(Path::new("ply")), None);

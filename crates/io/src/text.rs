@@ -78,6 +78,11 @@ pub(crate) fn parse_i64(token: &[u8], line: u64, what: &str) -> Result<i64, IoEr
         .ok_or_else(|| IoError::parse(line, format!("{what}: `{}` is not an integer", show(token))))
 }
 
+/// The 1-based line holding byte `offset`: one more than the newlines before it.
+pub(crate) fn line_at(bytes: &[u8], offset: usize) -> u64 {
+    1 + bytes[..offset.min(bytes.len())].iter().filter(|&&b| b == b'\n').count() as u64
+}
+
 /// A token for an error message: lossy, and short even if the token is huge garbage.
 pub(crate) fn show(token: &[u8]) -> String {
     let s = String::from_utf8_lossy(&token[..token.len().min(40)]).into_owned();

@@ -28,12 +28,14 @@ pub enum MeshEncoding {
 }
 
 impl MeshEncoding {
-    /// The encoding [`write_mesh`] uses for a format: binary where there is a choice.
-    pub fn for_format(format: Format) -> Self {
+    /// The encoding [`write_mesh`] uses for a format: binary where there is a choice;
+    /// `None` for the VTK formats, which are read only.
+    pub fn for_format(format: Format) -> Option<Self> {
         match format {
-            Format::Ply => Self::PlyBinaryLittleEndian,
-            Format::Stl => Self::StlBinary,
-            Format::Obj => Self::Obj,
+            Format::Ply => Some(Self::PlyBinaryLittleEndian),
+            Format::Stl => Some(Self::StlBinary),
+            Format::Obj => Some(Self::Obj),
+            Format::Vtk | Format::Vtp => None,
         }
     }
 }
@@ -44,9 +46,10 @@ const CHUNK: usize = 1 << 15;
 /// Writes a mesh to `path` atomically, in the format its extension names (binary PLY,
 /// binary STL or OBJ).
 pub fn write_mesh(path: &Path, mesh: &Mesh) -> Result<(), IoError> {
-    let format =
-        Format::from_path(path).ok_or_else(|| IoError::UnknownFormat { path: path.into() })?;
-    write_atomic(path, |w| write_mesh_to(w, MeshEncoding::for_format(format), mesh))
+    let encoding = Format::from_path(path)
+        .and_then(MeshEncoding::for_format)
+        .ok_or_else(|| IoError::UnknownFormat { path: path.into() })?;
+    write_atomic(path, |w| write_mesh_to(w, encoding, mesh))
 }
 
 /// Writes a mesh to any writer. Buffering is the caller's business.

@@ -1,26 +1,25 @@
 //! Regression tests: inputs that once broke a reader, named after what broke, plus a replay
 //! of the fuzz seed corpus so the seeds stay valid files.
 //!
-//! The 60 s `cargo fuzz run ply` session (and 30 s each of stl and obj) found nothing yet;
-//! each future finding goes here, shrunk, as its own test.
+//! The 60 s `cargo fuzz run ply` session (and 30 s each of stl and obj, and 300 s, 2.9
+//! million runs, of vtk) found nothing yet; each future finding goes here, shrunk, as its
+//! own test.
 
 use std::path::Path;
 
 use lumen_io::{read_mesh_bytes, Format, IoError};
 
-/// Every named seed in `fuzz/corpus/<target>/` (files with an extension; libFuzzer's own
-/// additions are bare hashes) reads as a valid mesh.
+/// Every named seed in `fuzz/corpus/<target>/` (files with a format's extension; libFuzzer's
+/// own additions are bare hashes) reads as a valid mesh.
 #[test]
 fn fuzz_seeds_are_valid_meshes() {
     let corpus = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fuzz/corpus");
     let mut seen = 0;
-    for (dir, format) in [("ply", Format::Ply), ("stl", Format::Stl), ("obj", Format::Obj)] {
+    for dir in ["ply", "stl", "obj", "vtk"] {
         let Ok(entries) = std::fs::read_dir(corpus.join(dir)) else { continue };
         for entry in entries {
             let path = entry.unwrap().path();
-            if path.extension().is_none() {
-                continue;
-            }
+            let Some(format) = Format::from_path(&path) else { continue };
             let bytes = std::fs::read(&path).unwrap();
             let mesh = read_mesh_bytes(&bytes, format)
                 .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
@@ -28,7 +27,25 @@ fn fuzz_seeds_are_valid_meshes() {
             seen += 1;
         }
     }
-    assert!(seen == 0 || seen >= 6, "only {seen} seeds found");
+    assert!(seen == 0 || seen >= 16, "only {seen} seeds found");
+}
+
+/// The VTK seeds also read whole, lines and point arrays included.
+#[test]
+fn vtk_fuzz_seeds_are_valid_polydata() {
+    let corpus = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fuzz/corpus/vtk");
+    let Ok(entries) = std::fs::read_dir(corpus) else { return };
+    for entry in entries {
+        let path = entry.unwrap().path();
+        let Some(format) = Format::from_path(&path) else { continue };
+        let bytes = std::fs::read(&path).unwrap();
+        let data = lumen_io::read_polydata_bytes(&bytes, format)
+            .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        assert_eq!(data.points.len(), 4, "{}", path.display());
+        let mesh = data.to_mesh().unwrap();
+        assert_eq!(mesh, read_mesh_bytes(&bytes, format).unwrap(), "{}", path.display());
+        assert_eq!(mesh.triangles.len(), 4, "{}", path.display());
+    }
 }
 
 /// A vertex element whose x, y, z are not the last of its properties in file order, with a
