@@ -204,9 +204,7 @@ pub(crate) fn front_tree(
             node_level[d] == 0
         } else if !keep[p as usize] {
             false
-        } else if children[p as usize] == 1
-            || (reaches[d] && height[d] + 1 >= MIN_OUTLET_LEVELS)
-        {
+        } else if children[p as usize] == 1 || (reaches[d] && height[d] + 1 >= MIN_OUTLET_LEVELS) {
             true
         } else {
             height[d] + 1 >= MIN_LEVELS && (height[d] + 1) as f64 * hop >= tube_radius[p as usize]

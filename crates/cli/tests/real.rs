@@ -240,3 +240,63 @@ fn vessel_trees_have_a_branch_end_at_every_open_end() {
         check_tree(&mesh, &tree);
     }
 }
+
+/// VMTK's aorta bifurcation, open and capped: three branches, one at each end, every point
+/// inside, and away from the junction (two of its radii) and from the ends of VMTK's lines
+/// (which stop short of the caps) within 10% of VMTK's radius of its centerline on average.
+#[test]
+fn aorta_bifurcation_follows_vmtks_centerline() {
+    let Some(reference) = real("reference_centerlines/vmtk_aorta-centerline.vtp") else { return };
+    let vmtk = lumen_io::read_polydata(&reference).unwrap();
+    let radius = &vmtk.point_array("MaximumInscribedSphereRadius").unwrap().values;
+    let lines: Vec<Vec<(DVec3, f64)>> = vmtk
+        .lines
+        .iter()
+        .map(|l| {
+            l.iter().map(|&i| (DVec3::from(vmtk.points[i as usize]), radius[i as usize])).collect()
+        })
+        .collect();
+    assert_eq!(lines.len(), 2);
+    let ends: Vec<(DVec3, f64)> = lines.iter().flat_map(|l| [l[0], *l.last().unwrap()]).collect();
+    for name in ["vmtk_aorta_bifurcation_open.ply", "vmtk_aorta_bifurcation_closed.ply"] {
+        let Some(path) = real(name) else { return };
+        let mesh = lumen_io::read_mesh(&path).unwrap();
+        let tree = extract_tree(&mesh, &Options::default()).unwrap();
+        assert_eq!((tree.len(), tree.junctions.len()), (3, 1), "{name}");
+        check_tree(&mesh, &tree);
+        let junction = DVec3::from(tree.junctions[0].point);
+        let (mut sum, mut count) = (0.0, 0);
+        for p in tree.branches.iter().flat_map(|b| b.points.iter()).map(|&p| DVec3::from(p)) {
+            let (d, r, beyond) = nearest_on(&lines, p);
+            let near_end = ends.iter().any(|&(e, re)| p.distance(e) < re);
+            if beyond || near_end || p.distance(junction) < 2.0 * r {
+                continue;
+            }
+            sum += d / r;
+            count += 1;
+        }
+        let mean = sum / count as f64;
+        eprintln!("{name}: mean {mean:.3} of VMTK's radius over {count} points");
+        assert!(count > 20 && mean <= 0.10, "{name}: mean {mean} of VMTK's radius over {count}");
+    }
+}
+
+/// Distance from `p` to the nearest of `lines`, the radius there, and whether that nearest
+/// point is a line's end (`p` lies beyond it).
+fn nearest_on(lines: &[Vec<(DVec3, f64)>], p: DVec3) -> (f64, f64, bool) {
+    let mut best = (f64::INFINITY, 0.0, false);
+    for line in lines {
+        for (i, w) in line.windows(2).enumerate() {
+            let ((a, ra), (b, rb)) = (w[0], w[1]);
+            let ab = b - a;
+            let t = (p - a).dot(ab) / ab.length_squared().max(f64::MIN_POSITIVE);
+            let beyond = (i == 0 && t < 0.0) || (i + 2 == line.len() && t > 1.0);
+            let t = t.clamp(0.0, 1.0);
+            let d = p.distance(a + ab * t);
+            if d < best.0 {
+                best = (d, ra + (rb - ra) * t, beyond);
+            }
+        }
+    }
+    best
+}
