@@ -16,7 +16,7 @@ use serde_json::json;
                         lumen extract colon.ply --repair   # weld, drop degenerate, \
                         duplicated faces and tiny pieces")]
 pub struct Args {
-    /// Input mesh: .ply, .stl or .obj.
+    /// Input mesh: .ply, .stl, .obj, .vtk or .vtp (also .gz).
     mesh: PathBuf,
     /// Print JSON instead of text.
     #[arg(long)]

@@ -22,7 +22,7 @@ use crate::progress::Progress;
                         lumen extract scan.stl -o scan.csv --repair --weld-tolerance 1e-4\n  \
                         lumen extract intestine.ply -o path.csv --inlet 12.5,-40,80")]
 pub struct Args {
-    /// Input mesh: .ply, .stl or .obj.
+    /// Input mesh: .ply, .stl, .obj, .vtk or .vtp (also .gz).
     mesh: PathBuf,
     /// Output centerline, format by extension: .csv, .ply, .json, .swc or .obj
     /// [default: MESH's name with `_centerline.csv`, in the current directory].

@@ -11,7 +11,7 @@ use serde_json::json;
 #[derive(clap::Args)]
 #[command(after_help = "Examples:\n  lumen info colon.ply\n  lumen info colon.ply --json")]
 pub struct Args {
-    /// Input mesh: .ply, .stl or .obj.
+    /// Input mesh: .ply, .stl, .obj, .vtk or .vtp (also .gz).
     mesh: PathBuf,
     /// Print JSON instead of text.
     #[arg(long)]
