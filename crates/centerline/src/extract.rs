@@ -103,7 +103,7 @@ pub fn extract_tree(mesh: &Mesh, options: &Options) -> Result<CenterlineTree, Ce
 ///
 /// The front runs from the inlet: the longer of two boundary loops, the largest (longest)
 /// of more, or the diameter's end on a closed surface; the other loops are its outlets. Where
-/// the front splits ([`front_tree`](crate::front_tree)) the branch ends and its children
+/// the front splits (its breadth-first level breaks into pieces) the branch ends and its children
 /// start, each refined on its own; the junction is where their axes meet. A non-branching
 /// tube is one branch, the same as [`extract_with_topology`] gives.
 pub fn extract_tree_with_topology(
