@@ -109,7 +109,8 @@ pub(crate) fn join(parent: &mut RawLine, children: &mut [&mut RawLine], j: DVec3
     parent.walls.push(seeds.clone());
     for child in children.iter_mut() {
         let n = child.points.len();
-        let away = child.points[n - 1] - j;
+        // The child's own direction near the fork (its far end may lie anywhere).
+        let away = axis(child, false).map_or(child.points[n - 1] - j, |(_, d)| d);
         let dropped = n - trimmed(child, j, reach, false, |p| (p - j).dot(away) > 0.0);
         truncate(child, dropped..n);
         let r = child.radii.first().copied().unwrap_or(0.0);
