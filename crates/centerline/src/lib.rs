@@ -50,6 +50,7 @@ mod external;
 mod extract;
 mod far_ends;
 mod front_tree;
+mod geometry;
 mod inscribed;
 mod junction;
 mod planar;
@@ -68,6 +69,7 @@ pub use extract::{
     extract, extract_tree, extract_tree_with_topology, extract_with_topology, Inlet, Options,
 };
 pub use far_ends::far_ends;
+pub use geometry::{BranchGeometry, PointGeometry};
 pub use planar::planar_centerline;
 pub use plane_cut::{cross_section, CrossSection, Plane};
 pub use sections::{sections, Sections};

@@ -12,9 +12,9 @@ use crate::IoError;
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 #[non_exhaustive]
 pub enum CenterlineFormat {
-    /// `x,y,z,radius,arc_length,section_radius,tx,ty,tz,branch,parent`, one row per point
-    /// from inlet to outlet, branch after branch (the first five columns never change; later
-    /// ones are only ever appended). `parent` is the branch a branch leaves from, -1 for a
+    /// `x,y,z,radius,arc_length,section_radius,tx,ty,tz,branch,parent,curvature,torsion`, one
+    /// row per point from inlet to outlet, branch after branch (the first five columns never
+    /// change; later ones are only ever appended). `parent` is the branch a branch leaves from, -1 for a
     /// root: a single tube is branch 0 with parent -1, and so is each piece of a mesh in
     /// several pieces.
     Csv,
@@ -34,12 +34,25 @@ pub enum CenterlineFormat {
     Swc,
     /// Wavefront OBJ: `v` per point and one `l` polyline per branch.
     Obj,
+    /// VTK XML PolyData (ASCII), one line cell per branch, with the arrays VMTK's scripts
+    /// read: point data `MaximumInscribedSphereRadius`, `SectionRadius`, `Abscissas`,
+    /// `FrenetTangent`, `Curvature`, `Torsion`; cell data `CenterlineIds`, `ParentIds`,
+    /// `Length`, `Tortuosity`.
+    Vtp,
+    /// 3D Slicer markups (`.mrk.json`): one `Curve` per branch, its control points the
+    /// centerline's points, with a `Radius` measurement per point. Written as `LPS`, the
+    /// system Slicer saves models in, with the mesh's coordinates unchanged.
+    Markups,
 }
 
 impl CenterlineFormat {
-    /// The format named by a path's extension (`.csv`, `.ply`, `.json`, `.swc`, `.obj`, any
-    /// case).
+    /// The format named by a path's extension (`.csv`, `.ply`, `.json`, `.swc`, `.obj`,
+    /// `.vtp`, `.mrk.json`, any case).
     pub fn from_path(path: &Path) -> Option<Self> {
+        let name = path.file_name()?.to_str()?.to_ascii_lowercase();
+        if name.ends_with(".mrk.json") {
+            return Some(Self::Markups);
+        }
         let ext = path.extension()?.to_str()?;
         [
             ("csv", Self::Csv),
@@ -47,6 +60,7 @@ impl CenterlineFormat {
             ("json", Self::Json),
             ("swc", Self::Swc),
             ("obj", Self::Obj),
+            ("vtp", Self::Vtp),
         ]
         .into_iter()
         .find(|(name, _)| ext.eq_ignore_ascii_case(name))
@@ -113,6 +127,8 @@ pub fn write_tree_to(
         CenterlineFormat::Json => json(w, tree, input),
         CenterlineFormat::Swc => swc(w, tree),
         CenterlineFormat::Obj => obj(w, &tree.branches),
+        CenterlineFormat::Vtp => vtp(w, tree),
+        CenterlineFormat::Markups => markups(w, tree),
     }
 }
 
@@ -159,13 +175,15 @@ fn obj(w: &mut dyn Write, branches: &[Centerline]) -> io::Result<()> {
 }
 
 fn csv(w: &mut dyn Write, tree: &CenterlineTree) -> io::Result<()> {
-    writeln!(w, "x,y,z,radius,arc_length,section_radius,tx,ty,tz,branch,parent")?;
+    writeln!(w, "x,y,z,radius,arc_length,section_radius,tx,ty,tz,branch,parent,curvature,torsion")?;
     for (b, cl) in tree.branches.iter().enumerate() {
         let parent = parent_id(tree.parents[b]);
+        let g = cl.point_geometry();
         for i in 0..cl.len() {
             let ([x, y, z], [tx, ty, tz]) = (cl.points[i], cl.tangents[i]);
             let (r, s, q) = (cl.radii[i], cl.arc_length[i], cl.section_radii[i]);
-            writeln!(w, "{x},{y},{z},{r},{s},{q},{tx},{ty},{tz},{b},{parent}")?;
+            let (k, t) = (g.curvature[i], g.torsion[i]);
+            writeln!(w, "{x},{y},{z},{r},{s},{q},{tx},{ty},{tz},{b},{parent},{k},{t}")?;
         }
     }
     Ok(())
@@ -209,7 +227,14 @@ element edge {}\nproperty int vertex1\nproperty int vertex2\nend_header\n",
 fn json(w: &mut dyn Write, tree: &CenterlineTree, input: &InputCounts) -> io::Result<()> {
     let branches = &tree.branches;
     let arrays = |cl: &Centerline, parent: Option<usize>| {
+        let g = cl.point_geometry();
+        let b = cl.branch_geometry();
         serde_json::json!({
+            "curvature": g.curvature,
+            "torsion": g.torsion,
+            "length": b.length,
+            "tortuosity": b.tortuosity,
+            "mean_curvature": b.mean_curvature,
             "points": cl.points,
             "radii": cl.radii,
             "section_radii": cl.section_radii,
@@ -234,6 +259,125 @@ fn json(w: &mut dyn Write, tree: &CenterlineTree, input: &InputCounts) -> io::Re
         "cycles_cut": tree.cycles_cut,
         "method": branches.first().map_or("none", |cl| cl.method.name()),
         "input": { "vertices": input.vertices, "triangles": input.triangles },
+    });
+    serde_json::to_writer_pretty(&mut *w, &value)?;
+    writeln!(w)
+}
+
+fn vtp(w: &mut dyn Write, tree: &CenterlineTree) -> io::Result<()> {
+    let branches = &tree.branches;
+    let n: usize = branches.iter().map(Centerline::len).sum();
+    let geometry: Vec<_> = branches.iter().map(|cl| cl.point_geometry()).collect();
+    writeln!(w, "<?xml version=\"1.0\"?>")?;
+    writeln!(w, "<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\">")?;
+    writeln!(w, "  <PolyData>")?;
+    writeln!(
+        w,
+        "    <Piece NumberOfPoints=\"{n}\" NumberOfVerts=\"0\" NumberOfLines=\"{}\" \
+         NumberOfStrips=\"0\" NumberOfPolys=\"0\">",
+        branches.len()
+    )?;
+    writeln!(w, "      <PointData Scalars=\"MaximumInscribedSphereRadius\">")?;
+    let per_point = |w: &mut dyn Write, name: &str, f: &dyn Fn(usize, usize) -> f64| {
+        array(
+            w,
+            "Float64",
+            name,
+            1,
+            branches.iter().enumerate().flat_map(|(b, cl)| (0..cl.len()).map(move |i| f(b, i))),
+        )
+    };
+    per_point(w, "MaximumInscribedSphereRadius", &|b, i| branches[b].radii[i])?;
+    per_point(w, "SectionRadius", &|b, i| branches[b].section_radii[i])?;
+    per_point(w, "Abscissas", &|b, i| branches[b].arc_length[i])?;
+    per_point(w, "Curvature", &|b, i| geometry[b].curvature[i])?;
+    per_point(w, "Torsion", &|b, i| geometry[b].torsion[i])?;
+    let tangents = branches.iter().flat_map(|cl| cl.tangents.iter().flatten().copied());
+    array(w, "Float64", "FrenetTangent", 3, tangents)?;
+    writeln!(w, "      </PointData>")?;
+    writeln!(w, "      <CellData Scalars=\"CenterlineIds\">")?;
+    array(w, "Int32", "CenterlineIds", 1, (0..branches.len()).map(|b| b as f64))?;
+    array(w, "Int32", "ParentIds", 1, tree.parents.iter().map(|&p| parent_id(p) as f64))?;
+    let shapes: Vec<_> = branches.iter().map(Centerline::branch_geometry).collect();
+    array(w, "Float64", "Length", 1, shapes.iter().map(|g| g.length))?;
+    array(w, "Float64", "Tortuosity", 1, shapes.iter().map(|g| g.tortuosity))?;
+    writeln!(w, "      </CellData>")?;
+    writeln!(w, "      <Points>")?;
+    let points = branches.iter().flat_map(|cl| cl.points.iter().flatten().copied());
+    array(w, "Float64", "Points", 3, points)?;
+    writeln!(w, "      </Points>")?;
+    writeln!(w, "      <Lines>")?;
+    array(w, "Int64", "connectivity", 1, (0..n).map(|i| i as f64))?;
+    let mut end = 0;
+    let offsets = branches.iter().map(|cl| {
+        end += cl.len();
+        end as f64
+    });
+    array(w, "Int64", "offsets", 1, offsets)?;
+    writeln!(w, "      </Lines>")?;
+    writeln!(w, "    </Piece>")?;
+    writeln!(w, "  </PolyData>")?;
+    writeln!(w, "</VTKFile>")
+}
+
+/// One ASCII `DataArray`, six values to a line (integer types hold whole numbers, which
+/// print without a fraction).
+fn array(
+    w: &mut dyn Write,
+    kind: &str,
+    name: &str,
+    components: usize,
+    values: impl Iterator<Item = f64>,
+) -> io::Result<()> {
+    write!(
+        w,
+        "        <DataArray type=\"{kind}\" Name=\"{name}\" NumberOfComponents=\"{components}\" \
+         format=\"ascii\">"
+    )?;
+    for (i, v) in values.enumerate() {
+        let sep = if i % 6 == 0 { "\n          " } else { " " };
+        write!(w, "{sep}{v}")?;
+    }
+    writeln!(w, "\n        </DataArray>")
+}
+
+fn markups(w: &mut dyn Write, tree: &CenterlineTree) -> io::Result<()> {
+    let curves: Vec<serde_json::Value> = tree
+        .branches
+        .iter()
+        .enumerate()
+        .map(|(b, cl)| {
+            let points: Vec<serde_json::Value> = cl
+                .points
+                .iter()
+                .enumerate()
+                .map(|(i, p)| {
+                    serde_json::json!({
+                        "id": (i + 1).to_string(),
+                        "label": format!("B{b}-{}", i + 1),
+                        "position": p,
+                        "positionStatus": "defined",
+                    })
+                })
+                .collect();
+            serde_json::json!({
+                "type": "Curve",
+                "name": format!("Centerline branch {b}"),
+                "coordinateSystem": "LPS",
+                "coordinateUnits": "mm",
+                "controlPoints": points,
+                "measurements": [{
+                    "name": "Radius",
+                    "enabled": false,
+                    "units": "mm",
+                    "controlPointValues": cl.radii,
+                }],
+            })
+        })
+        .collect();
+    let value = serde_json::json!({
+        "@schema": "https://raw.githubusercontent.com/slicer/slicer/master/Modules/Loadable/Markups/Resources/Schema/markups-schema-v1.0.3.json#",
+        "markups": curves,
     });
     serde_json::to_writer_pretty(&mut *w, &value)?;
     writeln!(w)
