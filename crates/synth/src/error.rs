@@ -24,6 +24,37 @@ pub enum SynthError {
         /// How many curves were drawn and rejected.
         attempts: u32,
     },
+    /// Two branches of a tree come too close away from any junction they share: their walls
+    /// must stay half the smallest radius apart, and branches meeting at a junction must part
+    /// before their far ends (lengthen the branches, widen the angle or thin the children).
+    #[error(
+        "branches {first} and {second} touch away from their junction (walls {gap} apart; \
+         lengthen the branches, widen the angle or lower the ratio)"
+    )]
+    BranchesTouch {
+        /// The lower branch index.
+        first: usize,
+        /// The higher branch index.
+        second: usize,
+        /// The least distance found between their walls (negative: they overlap).
+        gap: f64,
+    },
+    /// A generated tree's mesh came out with other topology than its shape's (a thin branch
+    /// broken off or a narrow gap bridged by too coarse a grid): raise the triangle count.
+    #[error(
+        "the tree's mesh has {loops} boundary loops and Euler characteristic {euler}, not \
+         {expected_loops} and {expected_euler} (too coarse a grid: raise triangles)"
+    )]
+    WrongTopology {
+        /// Boundary loops found.
+        loops: usize,
+        /// Euler characteristic found.
+        euler: i64,
+        /// Boundary loops of the shape: one per open end.
+        expected_loops: usize,
+        /// Euler characteristic of the shape: 2 less one per open end.
+        expected_euler: i64,
+    },
     /// The requested mesh needs more grid cells or vertices than the u32 / key ranges hold.
     #[error("{what} exceeds the supported range ({count})")]
     TooLarge {

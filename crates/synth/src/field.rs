@@ -68,12 +68,14 @@ impl<'a, C: TubeCurve> CurveField<'a, C> {
     }
 
     /// Indices (ascending) of every sample that can be the nearest one to some point within
-    /// `reach` of `center`: those within `nearest + 2 reach` of `center`.
-    pub(crate) fn candidates(&self, center: DVec3, reach: f64, out: &mut Vec<u32>) {
+    /// `reach` of `center`: those within `nearest + 2 reach` of `center`. Returns `nearest`,
+    /// the distance from `center` to its nearest sample.
+    pub(crate) fn candidates(&self, center: DVec3, reach: f64, out: &mut Vec<u32>) -> f64 {
         out.clear();
         let nearest =
             self.pts.iter().map(|q| q.distance_squared(center)).fold(f64::INFINITY, f64::min);
-        let limit = nearest.sqrt() + 2.0 * reach;
+        let nearest = nearest.sqrt();
+        let limit = nearest + 2.0 * reach;
         let limit2 = limit * limit * (1.0 + 1e-9) + 1e-12;
         out.extend(
             self.pts
@@ -82,6 +84,7 @@ impl<'a, C: TubeCurve> CurveField<'a, C> {
                 .filter(|(_, q)| q.distance_squared(center) <= limit2)
                 .map(|(i, _)| i as u32),
         );
+        nearest
     }
 
     /// The closest curve point to `p`; `cands` from [`Self::candidates`] must include `p`'s

@@ -6,6 +6,7 @@ use lumen_mesh::Mesh;
 use crate::clip::{clip, EndPlane};
 use crate::compact::into_mesh;
 use crate::field::{CurveField, TubeCurve};
+use crate::implicit::{Implicit, OneTube};
 use crate::isosurface::{extract, Band, Grid};
 use crate::SynthError;
 
@@ -31,28 +32,59 @@ pub(crate) struct TubeSpec {
     pub ends: Vec<EndPlane>,
 }
 
+/// What the pipeline needs to know about any field it meshes.
+pub(crate) struct MeshSpec<'a> {
+    /// Surface area of the part kept (between the end planes).
+    pub area: f64,
+    /// Requested triangle count.
+    pub triangles: usize,
+    /// Seed of the grid's rotation and offset.
+    pub seed: u64,
+    /// The coarsest grid spacing that resolves the surface.
+    pub max_spacing: f64,
+    /// Why, for the error when the requested triangles need a coarser grid.
+    pub too_coarse: &'static str,
+    /// The end planes.
+    pub ends: &'a [EndPlane],
+}
+
 /// The grid spacing and mesh of an irregular tube.
 pub(crate) fn irregular_tube<C: TubeCurve>(
     curve: &C,
     spec: &TubeSpec,
 ) -> Result<(Mesh, f64), SynthError> {
-    let field = CurveField::new(curve, spec.samples);
+    let tube = OneTube::new(CurveField::new(curve, spec.samples), spec.band);
+    let mesh = MeshSpec {
+        area: spec.area,
+        triangles: spec.triangles,
+        seed: spec.seed,
+        // Coarser than this, the tube is too few voxels across to be a tube.
+        max_spacing: spec.band.r_min / 0.8,
+        too_coarse: "too few to resolve the tube (the grid spacing must be at most radius / 0.8)",
+        ends: &spec.ends,
+    };
+    irregular_mesh(&tube, &mesh)
+}
+
+/// The grid spacing and mesh of the zero set of `field`, cut at the end planes.
+pub(crate) fn irregular_mesh<F: Implicit>(
+    field: &F,
+    spec: &MeshSpec,
+) -> Result<(Mesh, f64), SynthError> {
     let target = spec.triangles as f64;
     let mut h = (TRIANGLES_PER_AREA_H2 * spec.area / target).sqrt();
     let mut attempt = 0;
     loop {
-        // Coarser than this, the tube is too few voxels across to be a tube.
-        if h > spec.band.r_min / 0.8 {
+        if h > spec.max_spacing {
             return Err(SynthError::InvalidParameter {
                 name: "triangles",
                 value: target,
-                reason:
-                    "too few to resolve the tube (the grid spacing must be at most radius / 0.8)",
+                reason: spec.too_coarse,
             });
         }
         let grid = Grid::random(h, spec.seed);
-        let mut surface = extract(&field, &grid, &spec.band)?;
-        clip(&mut surface, &spec.ends, 0.01 * h);
+        let mut surface = extract(field, &grid)?;
+        clip(&mut surface, spec.ends, 0.01 * h);
         let got = surface.triangles.len() as f64;
         attempt += 1;
         if attempt >= 3 || (got / target - 1.0).abs() <= COUNT_TOLERANCE || got == 0.0 {

@@ -1,18 +1,20 @@
-//! Narrow-band iso-surface extraction of a tube field by marching tetrahedra on a sparse
-//! block grid, the way a CT segmentation is meshed.
+//! Narrow-band iso-surface extraction of a tube field (one tube or a union, any
+//! [`Implicit`]) by marching tetrahedra on a sparse block grid, the way a CT segmentation is
+//! meshed.
 //!
 //! The grid is rotated and shifted by a seeded random transform. Only blocks of `B³` cells
-//! near the tube surface are visited: candidate blocks come from balls around the curve
-//! samples, then an octree descent inside each block (block, half block, 2³ cells) discards
-//! nodes whose centre value proves the field has no zero in them (`|f(c)| > L · half-diagonal`,
-//! `L` a Lipschitz bound). Every surface vertex lies on a grid edge and is owned by the block
-//! holding the edge's start vertex; triangles name vertices by global edge key and are resolved
-//! to indices once all blocks are done, so the surface is watertight across blocks.
+//! near the surface are visited: candidate blocks come from the field's covering balls (around
+//! the curve samples), then an octree descent inside each block (block, half block, 2³ cells)
+//! discards nodes whose centre value proves the field has no zero in them
+//! (`|f(c)| > L · half-diagonal`, `L` a Lipschitz bound). Every surface vertex lies on a grid
+//! edge and is owned by the block holding the edge's start vertex; triangles name vertices by
+//! global edge key and are resolved to indices once all blocks are done, so the surface is
+//! watertight across blocks.
 
 use glam::{DQuat, DVec3};
 use rayon::prelude::*;
 
-use crate::field::{CurveField, TubeCurve};
+use crate::implicit::Implicit;
 use crate::marching_tets::{CubeEdge, Patch, TetTable};
 use crate::rng::SplitMix64;
 use crate::SynthError;
@@ -99,7 +101,7 @@ impl Band {
     /// radius term changes by `slope` per unit of arc length `s`, and `s` of the closest point
     /// moves by up to `1 / (1 - rho κ)` per unit at distance `rho` from the curve; across the
     /// medial surface between two parts of the curve it jumps, hence `same_part_within`.
-    fn lipschitz(&self, reach: f64, slope: f64) -> f64 {
+    pub(crate) fn lipschitz(&self, reach: f64, slope: f64) -> f64 {
         if self.radius_slope == 0.0 && self.r_min == self.r_max {
             return 1.0;
         }
@@ -111,7 +113,7 @@ impl Band {
     }
 
     /// How far in arc length the closest point can move within `reach` of a surface point.
-    fn reach_s(&self, reach: f64) -> f64 {
+    pub(crate) fn reach_s(&self, reach: f64) -> f64 {
         reach / (1.0 - ((self.r_max + reach) * self.curvature).min(0.95))
     }
 }
@@ -164,21 +166,18 @@ fn to_dvec(g: [i64; 3]) -> DVec3 {
     DVec3::new(g[0] as f64, g[1] as f64, g[2] as f64)
 }
 
-/// Extracts the zero set of `f(p) = dist(p, curve) - radius` as a closed, oriented (outward)
-/// 2-manifold triangle mesh.
-pub(crate) fn extract<C: TubeCurve>(
-    field: &CurveField<C>,
-    grid: &Grid,
-    band: &Band,
-) -> Result<Surface, SynthError> {
-    let blocks = candidate_blocks(field, grid, band)?;
+/// Extracts the zero set of `field` (for a tube, `f(p) = dist(p, curve) - radius`) as a
+/// closed, oriented (outward) 2-manifold triangle mesh.
+pub(crate) fn extract<F: Implicit>(field: &F, grid: &Grid) -> Result<Surface, SynthError> {
+    let blocks = candidate_blocks(field, grid)?;
     let table = TetTable::new();
     let tets = TetTable::tets();
     let outs: Vec<BlockOut> = blocks
         .par_iter()
-        .map_init(Vec::new, |cands, &b| {
-            Block::new(field, grid, band, &table, &tets, b, cands).run()
-        })
+        .map_init(
+            || field.local(grid.h),
+            |local, &b| Block::new(field, grid, &table, &tets, b, local).run(),
+        )
         .collect();
 
     // Global index of each block's first owned vertex.
@@ -239,19 +238,19 @@ pub(crate) fn extract<C: TubeCurve>(
 }
 
 /// Sorted, distinct keys of the blocks that may hold a piece of the surface: those meeting a
-/// ball of radius `r_max` + half a sample gap around some curve sample, less those lying wholly
-/// inside a ball of radius `r_min` (all inside the tube).
-fn candidate_blocks<C: TubeCurve>(
-    field: &CurveField<C>,
-    grid: &Grid,
-    band: &Band,
-) -> Result<Vec<u64>, SynthError> {
-    let samples = field.samples();
-    let gap = field.gap();
-    let reach = (band.r_max + 0.5 * gap) / grid.h * (1.0 + 1e-9) + 1e-6;
-    let inner = band.r_min / grid.h;
-    let gs: Vec<DVec3> = samples.iter().map(|&s| grid.grid_coords(s)).collect();
-    if let Some(g) = gs.iter().find(|g| g.abs().max_element() + reach > COORD_LIMIT) {
+/// covering ball (for a tube, radius `r_max` + half a sample gap around a curve sample), less
+/// those lying wholly inside its inner ball (radius `r_min`: all inside the tube).
+fn candidate_blocks<F: Implicit>(field: &F, grid: &Grid) -> Result<Vec<u64>, SynthError> {
+    // Each sample in grid coordinates, with its ball's outer and inner radius in cells.
+    let mut gs: Vec<(DVec3, f64, f64)> = Vec::new();
+    for cover in field.covers(grid.h) {
+        let reach = cover.outer / grid.h * (1.0 + 1e-9) + 1e-6;
+        let inner = cover.inner / grid.h;
+        gs.extend(cover.samples.iter().map(|&s| (grid.grid_coords(s), reach, inner)));
+    }
+    if let Some((g, _, _)) =
+        gs.iter().find(|(g, reach, _)| g.abs().max_element() + reach > COORD_LIMIT)
+    {
         return Err(SynthError::TooLarge {
             what: "grid extent in cells",
             count: g.abs().max_element() as u64,
@@ -260,7 +259,7 @@ fn candidate_blocks<C: TubeCurve>(
     let bf = B as f64;
     let mut keys: Vec<u64> = gs
         .par_iter()
-        .flat_map_iter(|&q| {
+        .flat_map_iter(|&(q, reach, inner)| {
             let lo = ((q - reach) / bf).floor();
             let hi = ((q + reach) / bf).floor();
             let mut out = Vec::new();
@@ -287,35 +286,31 @@ fn candidate_blocks<C: TubeCurve>(
 }
 
 /// The working state of one block.
-struct Block<'a, C: TubeCurve> {
-    field: &'a CurveField<'a, C>,
+struct Block<'a, F: Implicit> {
+    field: &'a F,
     grid: &'a Grid,
     table: &'a TetTable,
     tets: &'a [[u8; 4]; 6],
     /// Grid coordinates of the block's vertex (0, 0, 0).
     base: [i64; 3],
-    cands: &'a mut Vec<u32>,
+    local: &'a mut F::Local,
     /// Field values at the block's (B+1)³ vertices, NaN until evaluated.
     values: [f64; NV * NV * NV],
     /// Lower bounds of the exact field there, for the octree test.
     lower: [f64; NV * NV * NV],
-    exact_within: f64,
-    far_slack: f64,
     /// Closest curve parameters at the evaluated vertices.
     params: [f64; NV * NV * NV],
-    band: &'a Band,
     out: BlockOut,
 }
 
-impl<'a, C: TubeCurve> Block<'a, C> {
+impl<'a, F: Implicit> Block<'a, F> {
     fn new(
-        field: &'a CurveField<'a, C>,
+        field: &'a F,
         grid: &'a Grid,
-        band: &'a Band,
         table: &'a TetTable,
         tets: &'a [[u8; 4]; 6],
         key: u64,
-        cands: &'a mut Vec<u32>,
+        local: &'a mut F::Local,
     ) -> Self {
         let b = unpack_block(key);
         let base = b.map(|x| x * B as i64);
@@ -325,13 +320,10 @@ impl<'a, C: TubeCurve> Block<'a, C> {
             table,
             tets,
             base,
-            cands,
+            local,
             values: [f64::NAN; NV * NV * NV],
             lower: [f64::NAN; NV * NV * NV],
-            exact_within: band.exact_within,
-            far_slack: 0.5 * field.gap() + (band.r_max - band.r_min),
             params: [f64::NAN; NV * NV * NV],
-            band,
             out: BlockOut::default(),
         }
     }
@@ -355,14 +347,14 @@ impl<'a, C: TubeCurve> Block<'a, C> {
         if !v.is_nan() {
             return v;
         }
-        let c = self.field.closest(self.world(l), self.cands);
-        let mut f = c.dist - self.field.curve.radius(c.t);
+        let probe = self.field.probe(self.world(l), self.local);
+        let mut f = probe.value;
         if f.abs() < VALUE_SNAP * self.grid.h {
             f = VALUE_SNAP * self.grid.h;
         }
         self.values[i] = f;
-        self.params[i] = c.t;
-        self.lower[i] = if c.dist > self.exact_within { f - self.far_slack } else { f };
+        self.params[i] = probe.param;
+        self.lower[i] = f - probe.slack;
         f
     }
 
@@ -372,13 +364,8 @@ impl<'a, C: TubeCurve> Block<'a, C> {
         let lower = self.lower[Self::index(c)];
         let i = Self::index(c);
         let d = 3f64.sqrt() * half as f64 * self.grid.h;
-        // The radius slope near the closest point, where that point is known exactly.
-        let slope = if f + self.field.curve.radius(self.params[i]) <= self.exact_within {
-            self.field.curve.radius_slope_near(self.params[i], self.band.reach_s(d))
-        } else {
-            self.band.radius_slope
-        };
-        let reach = self.band.lipschitz(d, slope) * d * (1.0 + 1e-9) + 1e-9 * self.grid.h;
+        let reach =
+            self.field.lipschitz(f, self.params[i], d) * d * (1.0 + 1e-9) + 1e-9 * self.grid.h;
         // Values are only ever too high, and only far outside: test that side's lower bound.
         -reach <= f && lower <= reach
     }
@@ -386,7 +373,7 @@ impl<'a, C: TubeCurve> Block<'a, C> {
     fn run(mut self) -> BlockOut {
         let half = B as i64 / 2;
         let center = self.world([half; 3]);
-        self.field.candidates(center, 3f64.sqrt() * half as f64 * self.grid.h, self.cands);
+        self.field.prepare(center, 3f64.sqrt() * half as f64 * self.grid.h, self.local);
         if !self.may_cross([half; 3], half) {
             return self.out;
         }
@@ -479,7 +466,7 @@ impl<'a, C: TubeCurve> Block<'a, C> {
         let mut param = 0.0;
         let mut kept_side = 0i8;
         for it in 0..MAX_REFINE {
-            let (f, t) = self.field.value(pa + (pb - pa) * s, self.cands);
+            let (f, t) = self.field.value(pa + (pb - pa) * s, self.local);
             param = t;
             if f.abs() <= 1e-6 * self.grid.h {
                 break;

@@ -1,12 +1,13 @@
 //! Integration tests: every generated tube is one open, oriented 2-manifold annulus with its
-//! two boundary loops in the end planes, and lies on the tube around its truth.
+//! two boundary loops in the end planes, and lies on the tube around its truth; every tree is
+//! one oriented 2-manifold with a boundary loop per open end, on the union of its tubes.
 
 use std::collections::{HashMap, HashSet};
 
-use lumen_mesh::{Components, Mesh};
+use lumen_mesh::{Components, Diagnosis, Mesh};
 use lumen_synth::{
-    capped_helix, colon, irregular_helix, structured_helix, Caps, ColonParams, HelixParams, Truth,
-    Tube,
+    binary_tree, capped_helix, colon, irregular_helix, structured_helix, y_bifurcation, Caps,
+    ColonParams, HelixParams, SynthError, TreeParams, TreeTube, Truth, Tube, YParams,
 };
 
 type V3 = [f64; 3];
@@ -426,5 +427,425 @@ fn capped_helices_are_closed_or_blind_capsules() {
                 .fold(f64::INFINITY, f64::min);
             assert!((d / params.radius - 1.0).abs() < 0.02, "{caps:?}: vertex at {d}");
         }
+    }
+}
+
+/// Distance from `p` to the segment `a`-`b`.
+fn segment_distance(p: V3, a: V3, b: V3) -> f64 {
+    let ab = sub(b, a);
+    let u = (dot(sub(p, a), ab) / dot(ab, ab)).clamp(0.0, 1.0);
+    norm(sub(p, [a[0] + u * ab[0], a[1] + u * ab[1], a[2] + u * ab[2]]))
+}
+
+/// Each branch's wall distance at `p`: distance to its truth polyline less its radius.
+fn wall_distances(tree: &TreeTube, p: V3) -> Vec<f64> {
+    tree.branches
+        .iter()
+        .map(|t| {
+            let d = t
+                .points
+                .windows(2)
+                .map(|w| segment_distance(p, w[0], w[1]))
+                .fold(f64::INFINITY, f64::min);
+            d - t.radii[0]
+        })
+        .collect()
+}
+
+/// The end planes of a tree's open ends, (point, unit normal pointing into the tube): the
+/// root's start and every leaf's end.
+fn end_planes(tree: &TreeTube) -> Vec<(V3, V3)> {
+    let unit = |v: V3| v.map(|x| x / norm(v));
+    let mut planes = Vec::new();
+    for (b, t) in tree.branches.iter().enumerate() {
+        let (p, n) = (&t.points, t.points.len());
+        // The one-sided second-order difference: the tangent from the dense samples.
+        let tangent =
+            |a: V3, b: V3, c: V3| unit([0, 1, 2].map(|k| -3.0 * a[k] + 4.0 * b[k] - c[k]));
+        if tree.parents[b].is_none() {
+            planes.push((p[0], tangent(p[0], p[1], p[2])));
+        }
+        if tree.children(b).next().is_none() {
+            planes.push((p[n - 1], tangent(p[n - 1], p[n - 2], p[n - 3])));
+        }
+    }
+    planes
+}
+
+/// Checks a generated tree: triangle count, one manifold oriented piece with `loops` boundary
+/// loops in the end planes (or none, closed) and the Euler characteristic of a sphere with that
+/// many holes, vertices on the union of the tubes away from the creases where walls meet,
+/// triangles facing outward, and the truth meeting at the junctions.
+fn check_tree(tree: &TreeTube, requested: usize, loops: usize) {
+    let mesh = &tree.mesh;
+    mesh.validate().expect("valid buffers");
+    let f = mesh.face_count();
+    let ratio = f as f64 / requested as f64;
+    assert!((0.94..=1.06).contains(&ratio), "{f} triangles for {requested} requested");
+
+    let topo = lumen_mesh::Topology::build(mesh).unwrap();
+    let diagnosis = Diagnosis::of(mesh, &topo);
+    assert!(topo.non_manifold_edges().is_empty(), "{:?}", topo.non_manifold_edges());
+    assert!(diagnosis.non_manifold_vertices.is_empty(), "{:?}", diagnosis.non_manifold_vertices);
+    assert!(diagnosis.flipped_edges.is_empty(), "orientation flips: {:?}", diagnosis.flipped_edges);
+    assert!(diagnosis.degenerate_faces.is_empty() && diagnosis.duplicate_faces.is_empty());
+    assert!(diagnosis.isolated_vertices.is_empty());
+    assert_eq!(Components::build(mesh).count(), 1, "one connected component");
+    assert_eq!(topo.boundary_loops().len(), loops, "boundary loops");
+    let euler = mesh.vertex_count() as i64 - topo.edge_count() as i64 + f as i64;
+    assert_eq!(euler, 2 - loops as i64, "Euler characteristic of a sphere with {loops} holes");
+
+    // Each loop lies in its own end plane, on the circle of its branch's radius.
+    let r_min = tree.branches.iter().map(|t| t.radii[0]).fold(f64::INFINITY, f64::min);
+    let planes = end_planes(tree);
+    let on_plane = |p: V3| planes.iter().position(|&(c, n)| dot(sub(p, c), n).abs() < 1e-3 * r_min);
+    let mut used = vec![false; planes.len()];
+    for lp in topo.boundary_loops().iter() {
+        let plane = on_plane(pos(mesh, lp[0].0)).expect("loop starts on an end plane");
+        assert!(!used[plane], "two loops in end plane {plane}");
+        used[plane] = true;
+        for v in lp {
+            assert_eq!(on_plane(pos(mesh, v.0)), Some(plane), "loop vertex {v:?} off its plane");
+        }
+    }
+    // Zero-area faces (to f32 precision) only at the cuts, where the clip can leave two cut
+    // vertices a hair apart on an end plane (as for the tubes).
+    for face in &diagnosis.zero_area_faces {
+        let t = mesh.triangles[face.0 as usize];
+        let cut = t.iter().filter(|&&v| on_plane(pos(mesh, v)).is_some()).count();
+        assert!(cut >= 2, "zero-area face {face:?} away from the cuts");
+    }
+
+    // On the union of the tubes: the nearest wall through every vertex (to a small fraction of
+    // the grid spacing h) but where two siblings' walls are both within 2.5 h: there the
+    // chamfer (δ = h) fills their crease, at most δ off the walls, and only round a junction.
+    let area: f64 = mesh
+        .triangles
+        .iter()
+        .map(|t| {
+            let [a, b, c] = t.map(|v| pos(mesh, v));
+            0.5 * norm(cross(sub(b, a), sub(c, a)))
+        })
+        .sum();
+    // The extraction's triangles per h² of surface.
+    let h = (8.85 * area / f as f64).sqrt();
+    // A sibling crease reaches no farther from its junction than the crotch, r / sin(θ / 2),
+    // and the chamfer beyond it.
+    let mut narrowest = 180.0f64;
+    let reaches: Vec<(V3, f64)> = (0..tree.branches.len())
+        .filter_map(|b| {
+            let children: Vec<usize> = tree.children(b).collect();
+            let [x, y] = children[..] else { return None };
+            let (tx, ty) = (&tree.branches[x], &tree.branches[y]);
+            narrowest = narrowest.min(start_angle(tx, ty));
+            let half = 0.5 * start_angle(tx, ty).to_radians();
+            let r = tx.radii[0].max(ty.radii[0]);
+            Some((tx.points[0], (r + 3.0 * h) / half.sin()))
+        })
+        .collect();
+    let mut crease = 0;
+    for v in 0..mesh.vertex_count() as u32 {
+        let p = pos(mesh, v);
+        let walls = wall_distances(tree, p);
+        let nearest = walls.iter().copied().fold(f64::INFINITY, f64::min);
+        let siblings = (0..walls.len()).any(|a| {
+            (a + 1..walls.len()).any(|b| {
+                tree.parents[a].is_some()
+                    && tree.parents[a] == tree.parents[b]
+                    && walls[a].max(walls[b]) < 2.5 * h
+            })
+        });
+        if siblings {
+            crease += 1;
+            assert!(nearest.abs() < 1.5 * h, "crease vertex {v} at {p:?}: {walls:?}");
+            let near = reaches.iter().any(|&(j, reach)| norm(sub(p, j)) < reach);
+            assert!(near, "crease vertex {v} at {p:?} far from every junction");
+        } else {
+            assert!(nearest.abs() < 0.02 * h, "vertex {v} at {p:?} is {nearest} off: {walls:?}");
+        }
+    }
+    // Narrower bifurcations have longer crotches.
+    if narrowest >= 60.0 {
+        assert!(crease < mesh.vertex_count() / 4, "{crease} vertices at creases");
+    }
+
+    // Outward: away from the creases, the normal points away from the nearest axis.
+    let mut outward = 0usize;
+    for t in &mesh.triangles {
+        let [a, b, c] = t.map(|v| pos(mesh, v));
+        let centroid = [0, 1, 2].map(|k| (a[k] + b[k] + c[k]) / 3.0);
+        let (truth, (_, seg, u)) = tree
+            .branches
+            .iter()
+            .map(|t| (t, closest_on_truth(t, centroid)))
+            .min_by(|x, y| x.1 .0.total_cmp(&y.1 .0))
+            .unwrap();
+        let (p0, p1) = (truth.points[seg], truth.points[seg + 1]);
+        let q = [0, 1, 2].map(|k| p0[k] + u * (p1[k] - p0[k]));
+        if dot(cross(sub(b, a), sub(c, a)), sub(centroid, q)) > 0.0 {
+            outward += 1;
+        }
+    }
+    assert!(outward as f64 >= 0.995 * f as f64, "only {outward} of {f} triangles face outward");
+
+    // The truth: children start exactly at their parent's end, the junction.
+    assert_eq!(tree.branches.len(), tree.parents.len());
+    assert_eq!(tree.parents[0], None);
+    let mut junction = 0;
+    for b in 0..tree.branches.len() {
+        let children: Vec<usize> = tree.children(b).collect();
+        if children.is_empty() {
+            continue;
+        }
+        let end = *tree.branches[b].points.last().unwrap();
+        assert_eq!(tree.junctions[junction], end, "junction {junction} ends branch {b}");
+        for c in children {
+            assert!(c > b, "parents come first");
+            assert_eq!(tree.branches[c].points[0], end, "branch {c} starts at junction {junction}");
+        }
+        junction += 1;
+    }
+    assert_eq!(junction, tree.junctions.len());
+    for t in &tree.branches {
+        assert!(t.arc_length[0] == 0.0 && t.radii.iter().all(|&r| r == t.radii[0]));
+        assert!(t.arc_length[1] <= t.radii[0] / 20.0 + 1e-9);
+    }
+}
+
+/// Signed volume enclosed by a closed mesh (positive when it faces outward).
+fn signed_volume(mesh: &Mesh) -> f64 {
+    mesh.triangles
+        .iter()
+        .map(|t| {
+            let [a, b, c] = t.map(|v| pos(mesh, v));
+            dot(a, cross(b, c)) / 6.0
+        })
+        .sum()
+}
+
+/// The angle in degrees between two branches' directions at their start.
+fn start_angle(a: &Truth, b: &Truth) -> f64 {
+    let dir = |t: &Truth| {
+        let d = sub(*t.points.last().unwrap(), t.points[0]);
+        d.map(|x| x / norm(d))
+    };
+    dot(dir(a), dir(b)).clamp(-1.0, 1.0).acos().to_degrees()
+}
+
+#[test]
+fn y_bifurcation_is_an_open_y() {
+    let params = YParams { triangles: 30_000, seed: 1, ..YParams::default() };
+    let tree = y_bifurcation(&params).unwrap();
+    check_tree(&tree, params.triangles, 3);
+    assert_eq!(tree.parents, [None, Some(0), Some(0)]);
+    assert_eq!(tree.junctions, [[0.0, 0.0, params.length]]);
+    let [parent, a, b] = &tree.branches[..] else { panic!("three branches") };
+    assert!((parent.length() - params.length).abs() < 1e-9);
+    assert!((a.length() - params.child_length).abs() < 1e-9);
+    assert!((a.radii[0] - 4.0).abs() < 1e-12 && (b.radii[0] - 4.0).abs() < 1e-12);
+    assert!((start_angle(a, b) - params.angle).abs() < 1e-9);
+    assert!((start_angle(parent, a) - params.angle / 2.0).abs() < 1e-9);
+}
+
+#[test]
+fn closed_y_bifurcation_is_watertight() {
+    let params = YParams { triangles: 30_000, seed: 2, closed: true, ..YParams::default() };
+    let tree = y_bifurcation(&params).unwrap();
+    check_tree(&tree, params.triangles, 0);
+    assert!(signed_volume(&tree.mesh) > 0.0, "faces outward");
+}
+
+#[test]
+fn bent_asymmetric_y_bifurcation() {
+    let params = YParams {
+        triangles: 25_000,
+        seed: 3,
+        bend: 40.0,
+        angle: 110.0,
+        ratios: [0.9, 0.5],
+        ..YParams::default()
+    };
+    let tree = y_bifurcation(&params).unwrap();
+    check_tree(&tree, params.triangles, 3);
+    assert!((tree.branches[0].length() - params.length).abs() < 1e-3);
+    assert!((tree.branches[2].radii[0] - 2.5).abs() < 1e-12);
+    // The children leave the parent's end tangent at ±angle / 2, in the plane of the bend.
+    let t = &tree.branches[0].points;
+    let n = t.len();
+    // The one-sided second-order difference: the chord's half-step turn off.
+    let tangent = [0, 1, 2].map(|k| 3.0 * t[n - 1][k] - 4.0 * t[n - 2][k] + t[n - 3][k]);
+    let child = sub(tree.branches[1].points[1], tree.branches[1].points[0]);
+    let cos = dot(tangent, child) / (norm(tangent) * norm(child));
+    assert!((cos.acos().to_degrees() - 55.0).abs() < 1e-3, "{}", cos.acos().to_degrees());
+    assert!(child[1].abs() < 1e-12, "in the xz plane");
+}
+
+#[test]
+fn binary_tree_is_an_open_tree() {
+    let params = TreeParams { triangles: 40_000, seed: 1, ..TreeParams::default() };
+    let tree = binary_tree(&params).unwrap();
+    check_tree(&tree, params.triangles, 5);
+    assert_eq!(tree.parents, [None, Some(0), Some(0), Some(1), Some(1), Some(2), Some(2)]);
+    assert_eq!(tree.junctions.len(), 3);
+    for (b, t) in tree.branches.iter().enumerate() {
+        let level = [0, 1, 1, 2, 2, 2, 2][b];
+        let r = params.radius * params.ratio.powi(level);
+        let len = params.length * params.length_ratio.powi(level);
+        assert!((t.radii[0] - r).abs() < 1e-12 && (t.length() - len).abs() < 1e-9, "branch {b}");
+    }
+    // Each bifurcation at the angle; the grandchildren's plane turned 90° from their parent's.
+    let b = &tree.branches;
+    for (x, y) in [(1, 2), (3, 4), (5, 6)] {
+        assert!((start_angle(&b[x], &b[y]) - params.angle).abs() < 1e-9);
+    }
+    let dir = |t: &Truth| sub(*t.points.last().unwrap(), t.points[0]);
+    let plane = |x: usize, y: usize| cross(dir(&b[x]), dir(&b[y]));
+    for (x, y) in [(3, 4), (5, 6)] {
+        let (n0, n1) = (plane(1, 2), plane(x, y));
+        assert!(dot(n0, n1).abs() < 1e-9 * norm(n0) * norm(n1), "planes {x},{y} not turned");
+    }
+}
+
+#[test]
+fn closed_binary_tree_is_watertight() {
+    let params = TreeParams { triangles: 40_000, seed: 2, closed: true, ..TreeParams::default() };
+    let tree = binary_tree(&params).unwrap();
+    check_tree(&tree, params.triangles, 0);
+    assert!(signed_volume(&tree.mesh) > 0.0, "faces outward");
+}
+
+#[test]
+fn trees_are_deterministic_per_seed() {
+    let params = YParams { triangles: 10_000, seed: 4, ..YParams::default() };
+    let a = y_bifurcation(&params).unwrap();
+    assert_eq!(a, y_bifurcation(&params).unwrap(), "same seed, same mesh and truth");
+    let c = y_bifurcation(&YParams { seed: 5, ..params }).unwrap();
+    assert_ne!(a.mesh, c.mesh, "another seed, another triangulation");
+    assert_eq!(a.branches, c.branches, "the same truth");
+}
+
+#[test]
+fn branch_locator_measures_in_branch_radii() {
+    let params = TreeParams { triangles: 10_000, seed: 1, ..TreeParams::default() };
+    let tree = binary_tree(&params).unwrap();
+    let locator = tree.locator();
+    // A point one grandchild radius off the middle of branch 4's centerline.
+    let t = &tree.branches[4];
+    let (mid, next) = (t.points[t.len() / 2], t.points[t.len() / 2 + 1]);
+    let along = sub(next, mid);
+    let off = cross(along, [0.3, 0.2, 0.9]);
+    let off = off.map(|x| x / norm(off) * t.radii[0]);
+    let p = [0, 1, 2].map(|k| mid[k] + off[k]);
+    let at = locator.locate(p, 1.5);
+    assert_eq!(at.branch, 4);
+    assert!((at.distance - 1.0).abs() < 1e-9, "{at:?}");
+    assert!((at.arc_length - t.arc_length[t.len() / 2]).abs() < 1e-9);
+    assert_eq!(at.junction, None);
+    // Next to junction 1 (the end of branch 1, radius 4): within 1.5 radii, not within 1.
+    let j = tree.junctions[1];
+    let q = [j[0] + 5.0, j[1], j[2]];
+    assert_eq!(locator.locate(q, 1.5).junction, Some(1));
+    assert_eq!(locator.locate(q, 1.0).junction, None);
+    assert_eq!(locator.locate(tree.junctions[0], 0.1).junction, Some(0));
+}
+
+#[test]
+fn tree_truth_csv_names_branches_and_parents() {
+    let tree = y_bifurcation(&YParams { triangles: 5_000, ..YParams::default() }).unwrap();
+    let csv = tree.to_csv_string();
+    let mut lines = csv.lines();
+    assert_eq!(lines.next(), Some("x,y,z,radius,arc_length,branch,parent"));
+    let rows: Vec<Vec<f64>> =
+        lines.map(|l| l.split(',').map(|x| x.parse().unwrap()).collect()).collect();
+    assert_eq!(rows.len(), tree.branches.iter().map(Truth::len).sum::<usize>());
+    assert_eq!(rows[0], [0.0, 0.0, 0.0, 5.0, 0.0, 0.0, -1.0]);
+    let first_child = tree.branches[0].len();
+    assert_eq!(&rows[first_child][..3], &tree.junctions[0][..]);
+    assert_eq!(&rows[first_child][5..], &[1.0, 0.0]);
+    assert_eq!(rows.last().unwrap()[5..], [2.0, 0.0]);
+}
+
+#[test]
+fn invalid_tree_parameters_are_rejected() {
+    let y = YParams::default;
+    let bad_y = [
+        ("angle", YParams { angle: 10.0, ..y() }),
+        ("angle", YParams { angle: 170.0, ..y() }),
+        ("angle", YParams { angle: f64::NAN, ..y() }),
+        ("ratios", YParams { ratios: [0.8, 0.3], ..y() }),
+        ("ratios", YParams { ratios: [1.01, 0.8], ..y() }),
+        ("radius", YParams { radius: -1.0, ..y() }),
+        ("length", YParams { length: 10.0, ..y() }),
+        ("child_length", YParams { child_length: 5.0, ..y() }),
+        ("bend", YParams { bend: 100.0, ..y() }),
+        ("bend", YParams { bend: 88.0, length: 15.0, ..y() }),
+        ("triangles", YParams { triangles: 10, ..y() }),
+        ("triangles", YParams { triangles: 1_500, ..y() }),
+    ];
+    for (name, p) in &bad_y {
+        match y_bifurcation(p) {
+            Err(SynthError::InvalidParameter { name: got, .. }) => assert_eq!(got, *name, "{p:?}"),
+            other => panic!("{p:?}: {other:?}"),
+        }
+    }
+    let t = TreeParams::default;
+    let bad_tree = [
+        ("angle", TreeParams { angle: 5.0, ..t() }),
+        ("ratio", TreeParams { ratio: 0.2, ..t() }),
+        ("length_ratio", TreeParams { length_ratio: 0.1, ..t() }),
+        ("length_ratio", TreeParams { length_ratio: 0.3, ratio: 1.0, ..t() }),
+        ("length", TreeParams { length: f64::INFINITY, ..t() }),
+    ];
+    for (name, p) in &bad_tree {
+        match binary_tree(p) {
+            Err(SynthError::InvalidParameter { name: got, .. }) => assert_eq!(got, *name, "{p:?}"),
+            other => panic!("{p:?}: {other:?}"),
+        }
+    }
+    // Children too close for their length: they would still touch at their outlets.
+    let narrow = YParams { angle: 15.0, ..y() };
+    assert!(matches!(
+        y_bifurcation(&narrow),
+        Err(SynthError::BranchesTouch { first: 1, second: 2, .. })
+    ));
+    // The same in a tree.
+    let tree = TreeParams { angle: 15.0, ..t() };
+    assert!(matches!(binary_tree(&tree), Err(SynthError::BranchesTouch { .. })));
+}
+
+/// Many seeds, angles, ratios and sizes; slow in debug: `cargo test --release -- --ignored`.
+#[test]
+#[ignore]
+fn trees_many_seeds() {
+    for seed in 0..60u64 {
+        let triangles = [12_000, 25_000, 50_000][seed as usize % 3];
+        let angle = [25.0, 45.0, 70.0, 110.0, 165.0][seed as usize % 5];
+        let closed = seed % 2 == 1;
+        let ratios = [[0.8, 0.8], [1.0, 1.0], [0.9, 0.5], [0.6, 1.0]][(seed as usize / 3) % 4];
+        let bend = [0.0, 30.0, 60.0][(seed as usize / 2) % 3];
+        let params = YParams {
+            triangles,
+            seed,
+            angle,
+            ratios,
+            bend,
+            closed,
+            child_length: 50.0,
+            ..YParams::default()
+        };
+        eprintln!("y {params:?}");
+        let tree = y_bifurcation(&params).unwrap();
+        check_tree(&tree, triangles, if closed { 0 } else { 3 });
+        let params = TreeParams {
+            triangles: 2 * triangles,
+            seed,
+            angle: angle.max(45.0),
+            ratio: [0.8, 1.0, 0.6][seed as usize % 3],
+            closed,
+            ..TreeParams::default()
+        };
+        eprintln!("tree {params:?}");
+        let tree = binary_tree(&params).unwrap();
+        check_tree(&tree, 2 * triangles, if closed { 0 } else { 5 });
     }
 }

@@ -1,4 +1,4 @@
-//! `lumen synth helix|colon ... -o mesh.ply [--truth truth.csv]`
+//! `lumen synth helix|colon|y|tree ... -o mesh.ply [--truth truth.csv]`
 
 use std::path::PathBuf;
 
@@ -6,8 +6,8 @@ use anyhow::{Context, Result};
 use clap::Subcommand;
 use lumen_io::write_mesh;
 use lumen_synth::{
-    capped_helix, closed_colon, colon, irregular_helix, structured_helix, Caps, ColonParams,
-    HelixParams, Tube,
+    binary_tree, capped_helix, closed_colon, colon, irregular_helix, structured_helix,
+    y_bifurcation, Caps, ColonParams, HelixParams, TreeParams, TreeTube, Tube, YParams,
 };
 
 use crate::progress::Progress;
@@ -35,6 +35,20 @@ enum Shape {
                             lumen synth colon --triangles 100000 -o colon.stl"
     )]
     Colon(ColonArgs),
+    /// A Y bifurcation: a parent tube splitting at a junction into two children, the union
+    /// of the tubes meshed CT-like; open (3 boundary loops) or closed.
+    #[command(
+        after_help = "Examples:\n  lumen synth y --triangles 50000 -o y.ply --truth y_truth.csv\n  \
+                            lumen synth y --angle 110 --ratio 0.9 --ratio2 0.6 --bend 30 --closed -o y.ply"
+    )]
+    Y(YArgs),
+    /// A three-level binary tree: root, 2 children, 4 grandchildren, each level's bifurcation
+    /// plane turned 90 degrees; open (1 inlet and 4 outlets) or closed.
+    #[command(
+        after_help = "Examples:\n  lumen synth tree --triangles 100000 -o tree.ply --truth tree_truth.csv\n  \
+                            lumen synth tree --angle 90 --ratio 0.7 --closed -o tree.ply"
+    )]
+    Tree(TreeArgs),
 }
 
 /// Where a synthetic tube goes.
@@ -43,7 +57,8 @@ struct OutputArgs {
     /// Output mesh: .ply (binary) or .stl.
     #[arg(short, long)]
     output: PathBuf,
-    /// Also write the true centerline as CSV (x,y,z,radius,arc_length).
+    /// Also write the true centerline as CSV (x,y,z,radius,arc_length; a tree adds branch and
+    /// parent, -1 for the root).
     #[arg(long)]
     truth: Option<PathBuf>,
     /// Print nothing on success.
@@ -113,6 +128,72 @@ struct HelixArgs {
     out: OutputArgs,
 }
 
+#[derive(clap::Args)]
+struct YArgs {
+    /// Parent tube radius.
+    #[arg(long, default_value_t = 5.0)]
+    radius: f64,
+    /// Parent centerline length, inlet to junction.
+    #[arg(long, default_value_t = 40.0)]
+    length: f64,
+    /// How far the parent bends over its length, degrees (0: straight).
+    #[arg(long, default_value_t = 0.0)]
+    bend: f64,
+    /// Full angle between the children's axes, degrees, in (10, 170).
+    #[arg(long, default_value_t = 70.0)]
+    angle: f64,
+    /// Child radius over parent radius, in (0.3, 1].
+    #[arg(long, default_value_t = 0.8)]
+    ratio: f64,
+    /// The second child's ratio, if it differs.
+    #[arg(long)]
+    ratio2: Option<f64>,
+    /// Centerline length of each child, junction to outlet.
+    #[arg(long, default_value_t = 32.0)]
+    child_length: f64,
+    /// Approximate number of triangles.
+    #[arg(long, default_value_t = 50_000)]
+    triangles: usize,
+    /// Seed of the triangulation's grid rotation and offset.
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// Close the inlet and outlets with hemispherical caps: a watertight surface.
+    #[arg(long)]
+    closed: bool,
+    #[command(flatten)]
+    out: OutputArgs,
+}
+
+#[derive(clap::Args)]
+struct TreeArgs {
+    /// Root tube radius.
+    #[arg(long, default_value_t = 5.0)]
+    radius: f64,
+    /// Root centerline length, inlet to junction.
+    #[arg(long, default_value_t = 40.0)]
+    length: f64,
+    /// Full angle between the children's axes at every junction, degrees, in (10, 170).
+    #[arg(long, default_value_t = 70.0)]
+    angle: f64,
+    /// Child radius over parent radius, per level, in (0.3, 1].
+    #[arg(long, default_value_t = 0.8)]
+    ratio: f64,
+    /// Child length over parent length, per level, in [0.3, 3].
+    #[arg(long, default_value_t = 0.8)]
+    length_ratio: f64,
+    /// Approximate number of triangles.
+    #[arg(long, default_value_t = 100_000)]
+    triangles: usize,
+    /// Seed of the triangulation's grid rotation and offset.
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// Close the inlet and outlets with hemispherical caps: a watertight surface.
+    #[arg(long)]
+    closed: bool,
+    #[command(flatten)]
+    out: OutputArgs,
+}
+
 pub fn run(args: Args) -> Result<()> {
     match args.shape {
         Shape::Helix(h) => {
@@ -150,21 +231,72 @@ pub fn run(args: Args) -> Result<()> {
             drop(progress);
             write(&tube, &c.out)
         }
+        Shape::Y(y) => {
+            let params = YParams {
+                radius: y.radius,
+                length: y.length,
+                bend: y.bend,
+                angle: y.angle,
+                ratios: [y.ratio, y.ratio2.unwrap_or(y.ratio)],
+                child_length: y.child_length,
+                triangles: y.triangles,
+                seed: y.seed,
+                closed: y.closed,
+            };
+            let progress =
+                Progress::start(format!("generating {}", y.out.output.display()), y.out.quiet);
+            let tree = y_bifurcation(&params)?;
+            drop(progress);
+            write_tree(&tree, &y.out)
+        }
+        Shape::Tree(t) => {
+            let params = TreeParams {
+                radius: t.radius,
+                length: t.length,
+                angle: t.angle,
+                ratio: t.ratio,
+                length_ratio: t.length_ratio,
+                triangles: t.triangles,
+                seed: t.seed,
+                closed: t.closed,
+            };
+            let progress =
+                Progress::start(format!("generating {}", t.out.output.display()), t.out.quiet);
+            let tree = binary_tree(&params)?;
+            drop(progress);
+            write_tree(&tree, &t.out)
+        }
     }
 }
 
 fn write(tube: &Tube, out: &OutputArgs) -> Result<()> {
+    let truth = || tube.truth.to_csv_string();
+    write_outputs(&tube.mesh, truth, tube.truth.points.len(), out)
+}
+
+fn write_tree(tree: &TreeTube, out: &OutputArgs) -> Result<()> {
+    let points = tree.branches.iter().map(|t| t.len()).sum();
+    write_outputs(&tree.mesh, || tree.to_csv_string(), points, out)
+}
+
+/// Writes the mesh and, if asked, the truth CSV (made only then).
+fn write_outputs(
+    mesh: &lumen_mesh::Mesh,
+    truth_csv: impl Fn() -> String,
+    truth_points: usize,
+    out: &OutputArgs,
+) -> Result<()> {
     let (output, truth, quiet) = (&out.output, out.truth.as_deref(), out.quiet);
-    write_mesh(output, &tube.mesh).with_context(|| format!("writing {}", output.display()))?;
+    write_mesh(output, mesh).with_context(|| format!("writing {}", output.display()))?;
     if !quiet {
-        let (v, t) = (tube.mesh.vertex_count(), tube.mesh.face_count());
+        let (v, t) = (mesh.vertex_count(), mesh.face_count());
         println!("{}: {v} vertices, {t} triangles", output.display());
     }
     if let Some(path) = truth {
-        lumen_io::write_atomic(path, |w| w.write_all(tube.truth.to_csv_string().as_bytes()))
+        lumen_io::write_atomic(path, |w| w.write_all(truth_csv().as_bytes()))
             .with_context(|| format!("writing {}", path.display()))?;
         if !quiet {
-            println!("{}: {} truth points", path.display(), tube.truth.points.len());
+            println!("{}: {truth_points} truth points", path.display());
         }
     }
     Ok(())

@@ -8,7 +8,7 @@
 mod centerline_error;
 mod circle_fit;
 mod pitch_fit;
-mod polyline;
+pub(crate) mod polyline;
 
 pub use centerline_error::{centerline_error, ErrorStats, Errors};
 pub use circle_fit::{circle_fit_xy, CircleFit};
