@@ -144,25 +144,31 @@ pub(crate) fn front_tree(
         second_parent[d] = second;
     }
 
-    // The outlet each loop ends: the last piece touching it.
-    let mut outlet_of = vec![NONE; nodes];
-    let mut unreached_outlets = 0;
-    for (j, lp) in outlets.iter().enumerate() {
-        let mut last = NONE;
-        for &u in lp.iter() {
-            topology.for_each_neighbour(u, |w| {
-                let d = node_of[w.idx()];
-                if d != NONE && (last == NONE || node_level[d as usize] > node_level[last as usize])
-                {
-                    last = d;
-                }
-            });
+    // The outlet each loop ends: the last piece touching it (of those `allowed`).
+    let designate = |allowed: &dyn Fn(u32) -> bool| {
+        let mut outlet_of = vec![NONE; nodes];
+        let mut unreached = 0;
+        for (j, lp) in outlets.iter().enumerate() {
+            let mut last = NONE;
+            for &u in lp.iter() {
+                topology.for_each_neighbour(u, |w| {
+                    let d = node_of[w.idx()];
+                    if d != NONE
+                        && allowed(d)
+                        && (last == NONE || node_level[d as usize] > node_level[last as usize])
+                    {
+                        last = d;
+                    }
+                });
+            }
+            unreached += (last == NONE) as usize;
+            if last != NONE && outlet_of[last as usize] == NONE {
+                outlet_of[last as usize] = j as u32;
+            }
         }
-        unreached_outlets += (last == NONE) as usize;
-        if last != NONE && outlet_of[last as usize] == NONE {
-            outlet_of[last as usize] = j as u32;
-        }
-    }
+        (outlet_of, unreached)
+    };
+    let (outlet_of, unreached_outlets) = designate(&|_| true);
 
     // Subtree height and whether it reaches an outlet, children before parents.
     let mut height = vec![0u32; nodes];
@@ -213,6 +219,8 @@ pub(crate) fn front_tree(
             kept_children[p as usize] += 1;
         }
     }
+    // A pruned notch may have been the last piece at its outlet: the last kept one ends it.
+    let (outlet_of, _) = designate(&|d| keep[d as usize]);
     let meetings = (0..nodes)
         .filter(|&d| keep[d] && second_parent[d] != NONE && keep[second_parent[d] as usize])
         .count();

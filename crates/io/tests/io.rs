@@ -718,10 +718,14 @@ fn to_string(format: CenterlineFormat, cl: &Centerline) -> String {
 fn centerline_csv() {
     let csv = to_string(CenterlineFormat::Csv, &centerline());
     let lines: Vec<&str> = csv.lines().collect();
-    assert_eq!(lines[0], "x,y,z,radius,arc_length,section_radius,tx,ty,tz,branch,parent");
+    assert_eq!(
+        lines[0],
+        "x,y,z,radius,arc_length,section_radius,tx,ty,tz,branch,parent,curvature,torsion"
+    );
     assert_eq!(lines.len(), 6);
-    assert_eq!(lines[1], "0,0,0,1,0,1,0,0,1,0,-1");
-    assert_eq!(lines[5], "0,0,2,1,2,1,0,0,1,0,-1");
+    // A straight line: no curvature, no torsion.
+    assert_eq!(lines[1], "0,0,0,1,0,1,0,0,1,0,-1,0,0");
+    assert_eq!(lines[5], "0,0,2,1,2,1,0,0,1,0,-1,0,0");
 }
 
 #[test]
@@ -737,9 +741,11 @@ fn several_centerlines_are_branches_with_root_parents() {
     )
     .unwrap();
     let csv = String::from_utf8(csv).unwrap();
-    let branches: Vec<&str> = csv.lines().skip(1).map(|l| l.rsplit(',').nth(1).unwrap()).collect();
-    assert_eq!(branches, ["0", "0", "0", "0", "0", "1", "1", "1", "1", "1"]);
-    assert!(csv.lines().skip(1).all(|l| l.ends_with(",-1")));
+    let column = |k: usize| -> Vec<String> {
+        csv.lines().skip(1).map(|l| l.split(',').nth(k).unwrap().to_string()).collect()
+    };
+    assert_eq!(column(9), ["0", "0", "0", "0", "0", "1", "1", "1", "1", "1"]);
+    assert!(column(10).iter().all(|p| p == "-1"));
     let mut ply = Vec::new();
     write_tree_to(
         &mut ply,
@@ -982,4 +988,65 @@ fn gzipped_files_read_as_their_contents_and_bombs_are_refused() {
     let fake = scratch("gzip-fake").join("fake.ply.gz");
     std::fs::write(&fake, b"ply\nformat ascii 1.0\n").unwrap();
     assert!(matches!(read_mesh(&fake), Err(IoError::Io { .. })));
+}
+
+/// A parent and a child meeting at the parent's last point.
+fn small_tree() -> CenterlineTree {
+    let parent = centerline();
+    let child: Vec<[f64; 3]> =
+        (0..4).map(|i| [i as f64 * 0.4, 0.0, 2.0 + i as f64 * 0.3]).collect();
+    let child = Centerline::new(child, vec![0.8, 0.7, 0.7, 0.6], Method::Planar);
+    CenterlineTree {
+        branches: vec![parent, child],
+        parents: vec![None, Some(0)],
+        junctions: vec![lumen_centerline::Junction {
+            point: [0.0, 0.0, 2.0],
+            parent: 0,
+            children: vec![1],
+        }],
+        cycles_cut: 0,
+    }
+}
+
+#[test]
+fn vtp_centerline_reads_back_as_vtk_polydata() {
+    let tree = small_tree();
+    let mut out = Vec::new();
+    write_tree_to(&mut out, CenterlineFormat::Vtp, &tree, &INPUT).unwrap();
+    let text = String::from_utf8(out.clone()).unwrap();
+    assert!(text.starts_with("<?xml") && text.contains("<VTKFile type=\"PolyData\""));
+    for name in ["CenterlineIds", "ParentIds", "Length", "Tortuosity"] {
+        assert!(text.contains(&format!("Name=\"{name}\"")), "{name}");
+    }
+    let data = lumen_io::read_polydata_bytes(&out, Format::Vtp).unwrap();
+    let points: Vec<[f64; 3]> = tree.branches.iter().flat_map(|b| b.points.clone()).collect();
+    assert_eq!(data.points, points);
+    let lines: Vec<Vec<u32>> = data.lines.iter().map(|l| l.to_vec()).collect();
+    assert_eq!(lines, [vec![0, 1, 2, 3, 4], vec![5, 6, 7, 8]]);
+    let radii: Vec<f64> = tree.branches.iter().flat_map(|b| b.radii.clone()).collect();
+    assert_eq!(data.point_array("MaximumInscribedSphereRadius").unwrap().values, radii);
+    let abscissas: Vec<f64> = tree.branches.iter().flat_map(|b| b.arc_length.clone()).collect();
+    assert_eq!(data.point_array("Abscissas").unwrap().values, abscissas);
+    let tangent = data.point_array("FrenetTangent").unwrap();
+    assert_eq!((tangent.components, tangent.values.len()), (3, 27));
+    // The parent is straight; the child is too, so neither bends.
+    assert!(data.point_array("Curvature").unwrap().values.iter().all(|k| k.abs() < 1e-9));
+}
+
+#[test]
+fn markups_have_a_curve_per_branch_with_radii() {
+    assert_eq!(
+        CenterlineFormat::from_path(std::path::Path::new("a/cl.MRK.json")),
+        Some(CenterlineFormat::Markups)
+    );
+    let mut out = Vec::new();
+    write_tree_to(&mut out, CenterlineFormat::Markups, &small_tree(), &INPUT).unwrap();
+    let json: serde_json::Value = serde_json::from_slice(&out).unwrap();
+    let curves = json["markups"].as_array().unwrap();
+    assert_eq!(curves.len(), 2);
+    assert_eq!(curves[1]["type"], "Curve");
+    assert_eq!(curves[1]["controlPoints"].as_array().unwrap().len(), 4);
+    assert_eq!(curves[1]["controlPoints"][0]["position"], serde_json::json!([0.0, 0.0, 2.0]));
+    assert_eq!(curves[1]["measurements"][0]["name"], "Radius");
+    assert_eq!(curves[1]["measurements"][0]["controlPointValues"][3], 0.6);
 }
