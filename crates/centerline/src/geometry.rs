@@ -5,6 +5,9 @@ use glam::DVec3;
 
 use crate::Centerline;
 
+/// Bend (radians over the sampling step) below which a line counts as straight.
+const STRAIGHT: f64 = 0.01;
+
 /// Curvature and torsion at each point of a centerline (1 / length units).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct PointGeometry {
@@ -56,9 +59,9 @@ impl Centerline {
             let cross = d1.cross(d2);
             let speed = d1.length();
             let k = if speed > 0.0 { cross.length() / speed.powi(3) } else { 0.0 };
-            // Torsion is undefined where the line is straight; a bend under 1e-9 of the
-            // radius is taken as none.
-            let t = if k * h > 1e-9 { cross.dot(d3) / cross.length_squared() } else { 0.0 };
+            // Torsion is undefined on a straight line and noise on a nearly straight one: under
+            // `STRAIGHT` radians of bend over h it is taken as none.
+            let t = if k * h > STRAIGHT { cross.dot(d3) / cross.length_squared() } else { 0.0 };
             curvature.push(if k.is_finite() { k } else { 0.0 });
             torsion.push(if t.is_finite() { t } else { 0.0 });
         }

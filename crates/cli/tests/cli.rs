@@ -32,7 +32,10 @@ fn extract_writes_csv_from_inlet_to_outlet() {
     assert!(String::from_utf8_lossy(&out.stdout).contains(csv.to_str().unwrap()));
     let text = std::fs::read_to_string(&csv).unwrap();
     let mut lines = text.lines();
-    assert_eq!(lines.next(), Some("x,y,z,radius,arc_length,section_radius,tx,ty,tz,branch,parent"));
+    assert_eq!(
+        lines.next(),
+        Some("x,y,z,radius,arc_length,section_radius,tx,ty,tz,branch,parent,curvature,torsion")
+    );
     let rows: Vec<Vec<f64>> =
         lines.map(|l| l.split(',').map(|v| v.parse().unwrap()).collect()).collect();
     assert!(rows.len() > 50, "{} rows", rows.len());
@@ -204,7 +207,8 @@ fn each_piece_gets_its_own_centerline_and_tiny_ones_are_counted() {
     let out = lumen(&["extract", both.to_str().unwrap(), "-o", csv.to_str().unwrap(), "--largest"]);
     assert!(out.status.success());
     let text = std::fs::read_to_string(&csv).unwrap();
-    assert!(text.lines().skip(1).all(|l| l.ends_with(",0,-1")));
+    assert!(text.lines().skip(1).all(|l| l.split(',').nth(9) == Some("0")));
+    assert!(text.lines().skip(1).all(|l| l.split(',').nth(10) == Some("-1")));
 }
 
 #[test]
@@ -230,4 +234,37 @@ fn inlet_by_loop_number_or_nearest_point() {
     let out = lumen(&["extract", mesh.to_str().unwrap(), "--inlet", "5", "-o", "/tmp/x.csv"]);
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("no such boundary loop"));
+}
+
+#[test]
+fn batch_goes_on_past_a_failure_and_reports_every_input() {
+    let dir = scratch("batch-in");
+    std::fs::create_dir_all(&dir).unwrap();
+    synth_helix(&dir.join("a.ply"), false);
+    synth_helix(&dir.join("b.ply"), true);
+    std::fs::write(dir.join("broken.obj"), "v 0 0 0\nf 1 2 3\n").unwrap();
+    std::fs::write(dir.join("notes.txt"), "not a mesh").unwrap();
+    let out_dir = scratch("batch-out");
+    let dirs = [dir.to_str().unwrap(), "--out-dir", out_dir.to_str().unwrap()];
+    let out = lumen(&[&["extract"], &dirs[..], &["--format", "swc"]].concat());
+    assert_eq!(out.status.code(), Some(2), "{}", String::from_utf8_lossy(&out.stderr));
+    let table = String::from_utf8_lossy(&out.stdout);
+    assert!(table.contains("3 inputs, 2 done, 1 failed"), "{table}");
+    assert!(table.contains("broken.obj") && table.contains("FAILED"), "{table}");
+    assert!(String::from_utf8_lossy(&out.stderr).contains("1 of 3 inputs failed"));
+    for name in ["a_centerline.swc", "b_centerline.swc"] {
+        assert!(std::fs::read_to_string(out_dir.join(name)).unwrap().lines().count() > 10);
+    }
+    assert!(!out_dir.join("broken_centerline.swc").exists());
+    let out = lumen(&[&["extract"], &dirs[..], &["--json"]].concat());
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!((json["inputs"].as_u64(), json["failed"].as_u64()), (Some(3), Some(1)));
+    let ok: Vec<bool> =
+        json["results"].as_array().unwrap().iter().map(|r| r["ok"].as_bool().unwrap()).collect();
+    assert_eq!(ok, [true, true, false]);
+    // Several inputs without --out-dir is a usage error.
+    let a = dir.join("a.ply");
+    let out = lumen(&["extract", a.to_str().unwrap(), a.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--out-dir"));
 }

@@ -300,3 +300,25 @@ fn nearest_on(lines: &[Vec<(DVec3, f64)>], p: DVec3) -> (f64, f64, bool) {
     }
     best
 }
+
+/// A batch over the whole folder: every file extracted and reported.
+#[test]
+fn batch_over_the_real_surfaces_reports_each() {
+    let Some(dir) = real("") else { return };
+    let out_dir = std::env::temp_dir().join(format!("lumen-real-batch-{}", std::process::id()));
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_lumen"))
+        .args(["extract", dir.to_str().unwrap(), "--out-dir", out_dir.to_str().unwrap(), "--json"])
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let plys = std::fs::read_dir(&dir)
+        .unwrap()
+        .filter(|e| e.as_ref().unwrap().path().extension().is_some_and(|x| x == "ply"))
+        .count();
+    assert_eq!(json["inputs"].as_u64(), Some(plys as u64));
+    for row in json["results"].as_array().unwrap() {
+        assert_eq!(row["ok"], true, "{row}");
+        assert!(std::path::Path::new(row["output"].as_str().unwrap()).exists());
+    }
+}

@@ -20,14 +20,30 @@ use crate::progress::Progress;
                         lumen extract colon.stl -o colon.json --reverse\n  \
                         lumen extract colon.ply -o colon.csv --step 1.0\n  \
                         lumen extract scan.stl -o scan.csv --repair --weld-tolerance 1e-4\n  \
-                        lumen extract intestine.ply -o path.csv --inlet 12.5,-40,80")]
+                        lumen extract intestine.ply -o path.csv --inlet 12.5,-40,80\n  \
+                        lumen extract aorta.vtp -o aorta_cl.vtp\n  \
+                        lumen extract scans/ --out-dir centerlines/ --format vtp --json")]
 pub struct Args {
-    /// Input mesh: .ply, .stl, .obj, .vtk or .vtp (also .gz).
-    mesh: PathBuf,
-    /// Output centerline, format by extension: .csv, .ply, .json, .swc or .obj
-    /// [default: MESH's name with `_centerline.csv`, in the current directory].
-    #[arg(short, long)]
+    /// Input meshes (.ply, .stl, .obj, .vtk or .vtp, also .gz), or directories of them: more
+    /// than one, or a directory, is a batch (see --out-dir).
+    #[arg(required = true, value_name = "MESH")]
+    pub(crate) meshes: Vec<PathBuf>,
+    /// Output centerline of a single input, format by extension: .csv, .ply, .json, .swc,
+    /// .obj, .vtp or .mrk.json [default: MESH's name with `_centerline.csv`, in the current
+    /// directory].
+    #[arg(short, long, conflicts_with = "out_dir")]
     output: Option<PathBuf>,
+    /// Batch: write each input's centerline into DIR as NAME_centerline.FORMAT, extracting
+    /// the inputs in parallel and going on past failures; prints a summary table and exits
+    /// with 2 if any input failed.
+    #[arg(long, value_name = "DIR")]
+    out_dir: Option<PathBuf>,
+    /// Batch output format (an extension: csv, ply, json, swc, obj, vtp, mrk.json).
+    #[arg(long, default_value = "csv", requires = "out_dir")]
+    pub(crate) format: String,
+    /// Batch: the summary as JSON on stdout instead of a table.
+    #[arg(long, requires = "out_dir")]
+    pub(crate) json: bool,
     /// Algorithm: `planar` refines the paper's sections by planar cuts normal to the
     /// centerline; `paper` is the published 3D-MCE as printed.
     #[arg(long, default_value = "planar", value_parser = parse_method)]
@@ -57,7 +73,7 @@ pub struct Args {
     largest: bool,
     /// Print nothing on success.
     #[arg(short, long)]
-    quiet: bool,
+    pub(crate) quiet: bool,
 }
 
 fn parse_inlet(s: &str) -> Result<Inlet, String> {
@@ -84,19 +100,91 @@ pub fn parse_method(s: &str) -> Result<Method, String> {
 }
 
 pub fn run(args: Args) -> Result<()> {
-    let output = args.output.clone().unwrap_or_else(|| default_output(&args.mesh));
-    refuse_overwriting_input(&args.mesh, &output)?;
     if let Some(step) = args.step.filter(|s| !(s.is_finite() && *s > 0.0)) {
         return Err(BadInput(format!("--step {step}: must be a positive distance")).into());
     }
+    let Some(dir) = &args.out_dir else {
+        let [mesh] = &args.meshes[..] else {
+            return Err(BadInput(
+                "several inputs are a batch: give --out-dir DIR for their centerlines".into(),
+            )
+            .into());
+        };
+        if mesh.is_dir() {
+            return Err(BadInput(format!(
+                "{} is a directory: give --out-dir DIR for its centerlines",
+                mesh.display()
+            ))
+            .into());
+        }
+        let output = args.output.clone().unwrap_or_else(|| default_output(mesh, "csv"));
+        let report = extract_file(&args, mesh, &output)?;
+        if !args.quiet {
+            for note in &report.notes {
+                eprintln!("{note}");
+            }
+            println!("{}", report.line(mesh, &output, args.method));
+        }
+        return Ok(());
+    };
+    crate::cmd::batch::run(&args, dir)
+}
+
+/// What one extraction produced, for the summary line or the batch table.
+pub struct Report {
+    pub branches: usize,
+    pub junctions: usize,
+    pub points: usize,
+    pub length: f64,
+    pub millis: f64,
+    /// Pieces, when the mesh was in several: (their sizes, tiny ones skipped).
+    pieces: Option<Pieces>,
+    /// Warnings and what a repair changed, for stderr.
+    pub notes: Vec<String>,
+}
+
+impl Report {
+    /// The line `lumen extract` prints for a single input.
+    fn line(&self, mesh: &Path, output: &Path, method: Method) -> String {
+        let branches = match self.branches {
+            1 => String::new(),
+            n => format!("{n} branches, {} junctions, ", self.junctions),
+        };
+        let what = match &self.pieces {
+            None => format!("{branches}{} points", self.points),
+            Some(p) => format!(
+                "{} centerlines of {} pieces ({branches}{} points; pieces of {} triangles; {} tiny \
+                 skipped)",
+                p.sizes.len(),
+                p.sizes.len() + p.tiny,
+                self.points,
+                p.sizes.iter().map(|s| s.to_string()).collect::<Vec<_>>().join(", "),
+                p.tiny
+            ),
+        };
+        format!(
+            "{}: {what}, length {:.3}, method {method}, in {:.0} ms -> {}",
+            mesh.display(),
+            self.length,
+            self.millis,
+            output.display()
+        )
+    }
+}
+
+/// Reads, repairs if asked, extracts and writes one mesh's centerline.
+pub fn extract_file(args: &Args, mesh_path: &Path, output: &Path) -> Result<Report> {
+    refuse_overwriting_input(mesh_path, output)?;
+    let batch = args.out_dir.is_some();
+    let quiet = args.quiet || batch;
     let start = Instant::now();
-    let progress = Progress::start(format!("reading {}", args.mesh.display()), args.quiet);
+    let progress = Progress::start(format!("reading {}", mesh_path.display()), quiet);
     let mut mesh =
-        read_mesh(&args.mesh).with_context(|| format!("reading {}", args.mesh.display()))?;
+        read_mesh(mesh_path).with_context(|| format!("reading {}", mesh_path.display()))?;
     let input = InputCounts { vertices: mesh.vertex_count(), triangles: mesh.face_count() };
-    let mut repaired_note = None;
+    let mut notes = Vec::new();
     if args.repair {
-        progress.stage(format!("repairing {}", args.mesh.display()));
+        progress.stage(format!("repairing {}", mesh_path.display()));
         let tolerance = args.weld_tolerance.unwrap_or(0.0);
         if !(tolerance.is_finite() && tolerance >= 0.0) {
             return Err(
@@ -105,18 +193,18 @@ pub fn run(args: Args) -> Result<()> {
         }
         let options = RepairOptions { weld_tolerance: tolerance, ..RepairOptions::default() };
         let (repaired, report) = repair(&mesh, &options)
-            .with_context(|| format!("repairing {}", args.mesh.display()))?;
-        repaired_note = Some(describe(&report));
+            .with_context(|| format!("repairing {}", mesh_path.display()))?;
+        notes.push(describe(&report));
         mesh = repaired;
     }
     progress.stage(format!("extracting the centerline of {} triangles", mesh.face_count()));
     let options = Options { method: args.method, reverse: args.reverse, inlet: args.inlet };
     let topology = Topology::build(&mesh)
         .map_err(CenterlineError::from)
-        .with_context(|| format!("extracting {}", args.mesh.display()))?;
+        .with_context(|| format!("extracting {}", mesh_path.display()))?;
     // One tube is the common case: components are only counted when it is not one (or only
     // the largest is wanted).
-    let context = || format!("extracting {}", args.mesh.display());
+    let context = || format!("extracting {}", mesh_path.display());
     let split = || -> Result<_> {
         let (cls, pieces) = extract_pieces(&mesh, &options, args.largest).with_context(context)?;
         Ok((cls, Some(pieces)))
@@ -144,48 +232,30 @@ pub fn run(args: Args) -> Result<()> {
     let handles = (pieces.is_none() && topology.boundary_loops().len() < 2)
         .then(|| handles(&mesh, &topology))
         .filter(|&h| h > 0);
-    progress.stage(format!("writing {}", output.display()));
-    write_tree(&output, &tree, &input).with_context(|| format!("writing {}", output.display()))?;
-    drop(progress);
-    if let (Some(note), false) = (repaired_note, args.quiet) {
-        eprintln!("{note}");
-    }
-    if let (Some(h), false) = (handles, args.quiet) {
-        eprintln!(
+    if let Some(h) = handles {
+        notes.push(format!(
             "warning: the surface has {h} handle(s) (genus {h}), such as a tunnel where two \
              parts touch; the centerline takes one way round each (`lumen check` for more)"
-        );
+        ));
     }
-    if !args.quiet {
-        let branches = match tree.len() {
-            1 => String::new(),
-            n => format!("{n} branches, {} junctions, ", tree.junctions.len()),
-        };
-        let what = match &pieces {
-            None => format!("{branches}{} points", tree.point_count()),
-            Some(p) => format!(
-                "{} centerlines of {} pieces ({branches}{} points; pieces of {} triangles; {} tiny \
-                 skipped)",
-                p.sizes.len(),
-                p.sizes.len() + p.tiny,
-                tree.point_count(),
-                p.sizes.iter().map(|s| s.to_string()).collect::<Vec<_>>().join(", "),
-                p.tiny
-            ),
-        };
-        println!(
-            "{}: {what}, length {:.3}, method {}, in {:.0} ms -> {}",
-            args.mesh.display(),
-            tree.length(),
-            args.method,
-            start.elapsed().as_secs_f64() * 1e3,
-            output.display()
-        );
-    }
-    // The process ends here: handing ~80 bytes per triangle back to the allocator one buffer
+    progress.stage(format!("writing {}", output.display()));
+    write_tree(output, &tree, &input).with_context(|| format!("writing {}", output.display()))?;
+    drop(progress);
+    let report = Report {
+        branches: tree.len(),
+        junctions: tree.junctions.len(),
+        points: tree.point_count(),
+        length: tree.length(),
+        millis: start.elapsed().as_secs_f64() * 1e3,
+        pieces,
+        notes,
+    };
+    // A single run ends here: handing ~80 bytes per triangle back to the allocator one buffer
     // at a time would only cost time the kernel spends again when it reclaims the process.
-    std::mem::forget((mesh, topology));
-    Ok(())
+    if !batch {
+        std::mem::forget((mesh, topology));
+    }
+    Ok(report)
 }
 
 /// Handles of a one-piece surface, from its Euler characteristic V - E + F = 2 - 2g - b.
@@ -253,9 +323,13 @@ fn describe(r: &RepairReport) -> String {
     format!("repair: {}", parts.join(", "))
 }
 
-fn default_output(mesh: &Path) -> PathBuf {
-    let stem = mesh.file_stem().map(|s| s.to_string_lossy().into_owned());
-    PathBuf::from(format!("{}_centerline.csv", stem.as_deref().unwrap_or("mesh")))
+/// `NAME_centerline.EXT` for mesh `NAME.ply` (or `NAME.ply.gz`), in the current directory.
+pub fn default_output(mesh: &Path, ext: &str) -> PathBuf {
+    let name = mesh.file_name().map(|s| s.to_string_lossy().into_owned());
+    let name = name.as_deref().unwrap_or("mesh");
+    let name = name.strip_suffix(".gz").or(name.strip_suffix(".GZ")).unwrap_or(name);
+    let stem = Path::new(name).file_stem().map(|s| s.to_string_lossy().into_owned());
+    PathBuf::from(format!("{}_centerline.{ext}", stem.as_deref().unwrap_or("mesh")))
 }
 
 fn refuse_overwriting_input(input: &Path, output: &Path) -> Result<()> {
