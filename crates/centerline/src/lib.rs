@@ -40,6 +40,23 @@
 //! assert!((centerline.length() - 4.0).abs() < 1e-6);
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
+//!
+//! A branching surface gives a tree ([`extract_tree`]): branches joined at junctions.
+//!
+//! ```
+//! use lumen_centerline::{extract_tree, Options};
+//! use lumen_synth::{y_bifurcation, YParams};
+//!
+//! let tube = y_bifurcation(&YParams { triangles: 20_000, ..YParams::default() })?;
+//! let tree = extract_tree(&tube.mesh, &Options::default())?;
+//! assert_eq!((tree.len(), tree.junctions.len()), (3, 1));
+//! assert_eq!(tree.parents, [None, Some(0), Some(0)]);
+//! // The junction is where the true branches meet, to a fraction of the radius (5).
+//! let (ours, truth) = (tree.junctions[0].point, tube.junctions[0]);
+//! let d = (0..3).map(|k| (ours[k] - truth[k]).powi(2)).sum::<f64>().sqrt();
+//! assert!(d < 0.5 * 5.0, "{d}");
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
 #![deny(missing_docs)]
 
 mod centerline;
