@@ -7,6 +7,7 @@ use clap::{Parser, Subcommand};
 mod cmd;
 mod exit;
 mod progress;
+mod render;
 
 /// Centerlines of tubular triangle meshes (colon, vessels, airways) by 3D-MCE.
 #[derive(Parser)]
@@ -29,6 +30,9 @@ enum Command {
     Synth(cmd::synth::Args),
     /// Reproduce the paper's helix validation: fitted a and b, and the density sweep.
     Validate(cmd::validate::Args),
+    /// Draw a mesh and its centerline: three shaded orthographic views, the centerline
+    /// coloured by radius, a colour bar and a scale bar (PNG or SVG).
+    Render(cmd::render::Args),
     /// Time every stage on a synthetic colon: load, topology, sections, write, peak memory.
     Bench(cmd::bench::Args),
 }
@@ -53,6 +57,7 @@ fn main() -> ExitCode {
         Command::Synth(args) => cmd::synth::run(args),
         Command::Validate(args) => cmd::validate::run(args),
         Command::Bench(args) => cmd::bench::run(args),
+        Command::Render(args) => cmd::render::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

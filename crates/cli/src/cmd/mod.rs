@@ -4,5 +4,6 @@ pub mod bench;
 pub mod check;
 pub mod extract;
 pub mod info;
+pub mod render;
 pub mod synth;
 pub mod validate;

@@ -1,6 +1,8 @@
 //! `lumen validate`: the paper's helix validation (its Tables 1 and 2, and Figure 10).
 
-use anyhow::Result;
+use std::path::PathBuf;
+
+use anyhow::{Context, Result};
 use lumen_centerline::{extract, Centerline, Method, Options};
 use lumen_synth::{
     centerline_error, circle_fit_xy, irregular_helix, pitch_fit, structured_helix, HelixParams,
@@ -8,15 +10,22 @@ use lumen_synth::{
 };
 use rayon::prelude::*;
 
+use crate::exit::BadInput;
 use crate::progress::Progress;
+use crate::render::{sweep_svg, Series};
 
 /// Arguments of `lumen validate`.
 #[derive(clap::Args)]
-#[command(after_help = "Examples:\n  lumen validate\n  lumen validate --max-triangles 200000")]
+#[command(after_help = "Examples:\n  lumen validate\n  lumen validate --max-triangles 200000\n  \
+                        lumen validate --plot sweep.svg")]
 pub struct Args {
     /// Largest mesh in the density sweep.
     #[arg(long, default_value_t = 1_000_000)]
     max_triangles: usize,
+    /// Also draw the density sweep as an SVG plot like the paper's Figure 10: error in % of
+    /// r against triangles, log-log, one series per method (irregular helix).
+    #[arg(long, value_name = "SVG")]
+    plot: Option<PathBuf>,
     /// No progress spinner.
     #[arg(short, long)]
     quiet: bool,
@@ -32,6 +41,11 @@ struct Row {
 }
 
 pub fn run(args: Args) -> Result<()> {
+    if let Some(plot) = args.plot.as_ref().filter(|p| p.extension() != Some("svg".as_ref())) {
+        return Err(
+            BadInput(format!("--plot {}: the plot is SVG, name it .svg", plot.display())).into()
+        );
+    }
     // Table 1 varies a at b = 12, Table 2 varies b at a = 25, each at several densities.
     let table1: Vec<HelixParams> =
         [(15.0, 20_000), (20.0, 30_000), (25.0, 40_000), (30.0, 50_000), (35.0, 60_000)]
@@ -54,10 +68,11 @@ pub fn run(args: Args) -> Result<()> {
     println!("a_hat: Levenberg-Marquardt circle fit of the XY projection; b_hat: rise per radian");
     println!("(rise per revolution / 2 pi). Errors: distance to the true centerline in % of r;");
     println!("core excludes points within 2 r of either end. Intervals are 95% confidence.\n");
+    const SWEEP: &str = "Figure 10: density sweep (a = 25, b = 12)";
     for (title, set) in [
         ("Table 1: varying a (b = 12)", &table1),
         ("Table 2: varying b (a = 25)", &table2),
-        ("Figure 10: density sweep (a = 25, b = 12)", &sweep),
+        (SWEEP, &sweep),
     ] {
         let progress = Progress::start(format!("{title}: meshing and extracting"), args.quiet);
         let rows = rows(set)?;
@@ -65,8 +80,39 @@ pub fn run(args: Args) -> Result<()> {
         println!("{title}");
         print_rows(&rows);
         println!();
+        if let (Some(path), SWEEP) = (&args.plot, title) {
+            let svg = sweep_svg(
+                "Density sweep, irregular helix (a = 25, b = 12, r = 5): error against triangles",
+                &sweep_series(&rows),
+            );
+            lumen_io::write_atomic(path, |w| w.write_all(svg.as_bytes()))
+                .with_context(|| format!("writing {}", path.display()))?;
+            println!("plot -> {}", path.display());
+        }
     }
     Ok(())
+}
+
+/// Per method, the irregular (CT-like) helix's mean and 95th percentile error over the sweep.
+fn sweep_series(rows: &[Row]) -> Vec<Series> {
+    // Okabe-Ito vermillion and blue, told apart by colour-blind readers too.
+    [(Method::Paper, "paper", [213, 94, 0]), (Method::Planar, "planar (default)", [0, 114, 178])]
+        .into_iter()
+        .map(|(method, name, colour)| {
+            let points = rows
+                .iter()
+                .filter(|row| row.kind == "irregular")
+                .flat_map(|row| {
+                    row.centerlines.iter().filter(|cl| cl.method == method).map(|cl| {
+                        let errors =
+                            centerline_error(&cl.points, &row.tube.truth, 2.0 * row.params.radius);
+                        [row.triangles as f64, 100.0 * errors.all.mean, 100.0 * errors.all.p95]
+                    })
+                })
+                .collect();
+            Series { name: name.to_string(), colour, points }
+        })
+        .collect()
 }
 
 fn rows(set: &[HelixParams]) -> Result<Vec<Row>> {

@@ -1,0 +1,180 @@
+//! `lumen render MESH [CENTERLINE] -o view.{png,svg}`
+
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use anyhow::{Context, Result};
+use lumen_centerline::{extract_tree, CenterlineError, CenterlineTree, Method, Options};
+use lumen_io::{read_mesh, write_atomic};
+use lumen_mesh::{Components, Mesh};
+
+use crate::cmd::extract::parse_method;
+use crate::exit::BadInput;
+use crate::progress::Progress;
+use crate::render::{figure_png, figure_svg, png, read_branches, Branches, RenderError, Style};
+
+/// Arguments of `lumen render`.
+#[derive(clap::Args)]
+#[command(after_help = "Examples:\n  lumen render colon.ply colon_centerline.csv -o colon.png\n  \
+                        lumen render colon.ply -o colon.png            (extracts the centerline)\n  \
+                        lumen render aorta.vtp aorta.json -o aorta.svg --size 2400\n  \
+                        lumen render scan.stl vmtk_centerline.vtp -o scan.png --units cm")]
+pub struct Args {
+    /// Input mesh: .ply, .stl, .obj, .vtk or .vtp (also .gz).
+    mesh: PathBuf,
+    /// Centerline to draw over it: .csv, .json or .ply as `lumen extract` writes them, or a
+    /// VMTK-style .vtp / .vtk [default: extracted from MESH].
+    centerline: Option<PathBuf>,
+    /// Output image: .png, or .svg (the shaded surface embedded as an image, the centerline
+    /// and labels as vectors).
+    #[arg(short, long)]
+    output: PathBuf,
+    /// Image width in pixels (the height follows from the mesh's shape).
+    #[arg(long, value_name = "W", default_value_t = 1800)]
+    size: usize,
+    /// Unit of the mesh's lengths, as the scale bar and colour bar name it.
+    #[arg(long, default_value = "mm")]
+    units: String,
+    /// Algorithm of the extraction when no CENTERLINE is given (see `lumen extract`).
+    #[arg(long, default_value = "planar", value_parser = parse_method)]
+    method: Method,
+    /// Print nothing on success.
+    #[arg(short, long)]
+    quiet: bool,
+}
+
+/// The image formats we write.
+#[derive(Clone, Copy)]
+enum Format {
+    Png,
+    Svg,
+}
+
+pub fn run(args: Args) -> Result<()> {
+    let start = Instant::now();
+    let format = match args.output.extension().and_then(|e| e.to_str()) {
+        Some(e) if e.eq_ignore_ascii_case("png") => Format::Png,
+        Some(e) if e.eq_ignore_ascii_case("svg") => Format::Svg,
+        _ => return Err(bad(RenderError::UnknownImageFormat { path: args.output.clone() })),
+    };
+    if !(crate::render::layout::MIN_WIDTH..=crate::render::layout::MAX_WIDTH).contains(&args.size) {
+        return Err(bad(RenderError::Width { width: args.size }));
+    }
+    refuse_overwriting(&args.mesh, &args.output)?;
+    if let Some(cl) = &args.centerline {
+        refuse_overwriting(cl, &args.output)?;
+    }
+    let progress = Progress::start(format!("reading {}", args.mesh.display()), args.quiet);
+    let mesh = read_mesh(&args.mesh).with_context(|| format!("reading {}", args.mesh.display()))?;
+    if mesh.face_count() == 0 {
+        return Err(bad(RenderError::EmptyMesh)).with_context(|| args.mesh.display().to_string());
+    }
+    let (branches, source) = match &args.centerline {
+        Some(path) => {
+            let branches = read_branches(path).map_err(bad)?;
+            (branches, file_name(path))
+        }
+        None => {
+            progress.stage(format!("extracting the centerline of {} triangles", mesh.face_count()));
+            let options = Options { method: args.method, ..Options::default() };
+            let tree = extract(&mesh, &options)
+                .with_context(|| format!("extracting {}", args.mesh.display()))?;
+            (Branches::from_tree(&tree), format!("extracted, method {}", args.method))
+        }
+    };
+    progress.stage(format!("drawing {} triangles", mesh.face_count()));
+    let style = Style {
+        width: args.size,
+        units: args.units.clone(),
+        caption: format!(
+            "{}: {} triangles; centerline {source}, {} branch{}",
+            file_name(&args.mesh),
+            mesh.face_count(),
+            branches.len(),
+            if branches.len() == 1 { "" } else { "es" }
+        ),
+    };
+    let (width, height) = match format {
+        Format::Png => {
+            let image = figure_png(&mesh, &branches, &style).map_err(bad)?;
+            write_atomic(&args.output, |w| png::write_png(w, &image))?;
+            (image.width, image.height)
+        }
+        Format::Svg => {
+            let svg = figure_svg(&mesh, &branches, &style).map_err(bad)?;
+            write_atomic(&args.output, |w| w.write_all(svg.as_bytes()))?;
+            let height = svg_height(&svg);
+            (args.size, height)
+        }
+    };
+    drop(progress);
+    if !args.quiet {
+        println!(
+            "{}: {} triangles, {} centerline branch{} -> {} ({width} x {height}) in {:.0} ms",
+            args.mesh.display(),
+            mesh.face_count(),
+            branches.len(),
+            if branches.len() == 1 { "" } else { "es" },
+            args.output.display(),
+            start.elapsed().as_secs_f64() * 1e3
+        );
+    }
+    Ok(())
+}
+
+/// The centerline tree of a mesh, each piece on its own if it is in several (as `lumen
+/// extract` does), pieces under 1% of the largest one's triangles left out.
+fn extract(mesh: &Mesh, options: &Options) -> Result<CenterlineTree> {
+    match extract_tree(mesh, options) {
+        Err(CenterlineError::UnsupportedTopology { components, .. }) if components > 1 => {
+            let mut pieces = Components::build(mesh).pieces(mesh);
+            let largest = pieces.first().map_or(0, |p| p.face_count());
+            pieces.retain(|p| p.face_count() * 100 >= largest);
+            let mut forest = CenterlineTree::roots(Vec::new());
+            for (i, piece) in pieces.iter().enumerate() {
+                forest.append(
+                    extract_tree(piece, options).with_context(|| format!("piece {}", i + 1))?,
+                );
+            }
+            Ok(forest)
+        }
+        other => Ok(other?),
+    }
+}
+
+/// A figure error as the binary reports it: read and write failures as they are, the rest
+/// as bad input (exit code 2).
+fn bad(e: RenderError) -> anyhow::Error {
+    match e {
+        RenderError::Io(io) => io.into(),
+        e => BadInput(e.to_string()).into(),
+    }
+}
+
+fn refuse_overwriting(input: &Path, output: &Path) -> Result<()> {
+    let same = match (input.canonicalize(), output.canonicalize()) {
+        (Ok(a), Ok(b)) => a == b,
+        _ => false,
+    };
+    if same {
+        return Err(BadInput(format!(
+            "output {} is an input; choose another path with -o",
+            output.display()
+        ))
+        .into());
+    }
+    Ok(())
+}
+
+fn file_name(path: &Path) -> String {
+    path.file_name()
+        .map_or_else(|| path.display().to_string(), |n| n.to_string_lossy().into_owned())
+}
+
+/// The `height` attribute of an SVG we wrote, for the summary line.
+fn svg_height(svg: &str) -> usize {
+    svg.split_once("height=\"")
+        .and_then(|(_, rest)| rest.split('"').next())
+        .and_then(|h| h.parse().ok())
+        .unwrap_or(0)
+}

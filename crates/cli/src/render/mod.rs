@@ -1,0 +1,33 @@
+//! Pictures of a surface and its centerline (`lumen render`) and of the validation sweep
+//! (`lumen validate --plot`).
+//!
+//! A figure is three orthographic [`View`]s side by side at one common scale, laid out by
+//! [`Layout`]. The surface is drawn by a z-buffer rasteriser ([`raster`]) into an [`Image`]
+//! with flat Lambert shading; the centerline ([`Branches`], read by [`read_branches`]) is
+//! drawn over it coloured by radius ([`colormap`]), with a colour bar and a scale bar
+//! ([`Legend`]). [`png`] and [`svg`] write the result.
+
+mod branches;
+mod centerline_file;
+pub mod colormap;
+mod error;
+mod figure;
+mod font;
+mod image;
+pub mod layout;
+mod legend;
+pub mod png;
+pub mod raster;
+pub mod svg;
+mod sweep_plot;
+mod view;
+
+pub use branches::Branches;
+pub use centerline_file::read_branches;
+pub use error::RenderError;
+pub use figure::{figure_png, figure_svg, Style};
+pub use image::Image;
+pub use layout::Layout;
+pub use legend::Legend;
+pub use sweep_plot::{sweep_svg, Series};
+pub use view::View;
