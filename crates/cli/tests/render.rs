@@ -204,7 +204,8 @@ fn svg_has_one_outlined_polyline_per_branch_in_each_panel() {
     let rows: Vec<String> =
         std::fs::read_to_string(&csv).unwrap().lines().map(String::from).collect();
     let half = rows.len() / 2;
-    let mut two = vec![rows[0].clone()];
+    // (Without the geometry columns after `parent`: older files lack them.)
+    let mut two = vec![rows[0].split(',').take(11).collect::<Vec<_>>().join(",")];
     for (i, row) in rows.iter().enumerate().skip(1) {
         let fields: Vec<&str> = row.split(',').collect();
         let (branch, parent) = if i <= half { ("0", "-1") } else { ("1", "0") };
