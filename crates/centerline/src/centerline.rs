@@ -45,6 +45,9 @@ pub struct Centerline {
     /// its centroid (`planar`: the cut's points moved onto the wall, weighted by length;
     /// `paper`: the ring's vertices).
     pub section_radii: Vec<f64>,
+    /// Area of each point's section (`planar`: the cut's, bounded by the wall; at an end its
+    /// loop's polygon; `paper`, which has no polygon: π times the section radius squared).
+    pub section_areas: Vec<f64>,
     /// Arc length from the first point along the polyline.
     pub arc_length: Vec<f64>,
     /// Unit tangent at each point, towards the outlet.
@@ -69,6 +72,7 @@ impl Centerline {
     ) -> Self {
         debug_assert_eq!(points.len(), radii.len());
         debug_assert_eq!(points.len(), section_radii.len());
+        let section_areas = section_radii.iter().map(|r| std::f64::consts::PI * r * r).collect();
         let mut arc_length = Vec::with_capacity(points.len());
         let mut s = 0.0;
         for (i, p) in points.iter().enumerate() {
@@ -78,7 +82,13 @@ impl Centerline {
             arc_length.push(s);
         }
         let tangents = tangents(&points);
-        Self { points, radii, section_radii, arc_length, tangents, method }
+        Self { points, radii, section_radii, section_areas, arc_length, tangents, method }
+    }
+
+    /// The same centerline with measured section areas, one per point.
+    pub fn with_section_areas(self, section_areas: Vec<f64>) -> Self {
+        debug_assert_eq!(self.points.len(), section_areas.len());
+        Self { section_areas, ..self }
     }
 
     /// Number of points.
@@ -101,6 +111,7 @@ impl Centerline {
         let rev = |v: &[f64]| v.iter().rev().copied().collect();
         let points = self.points.iter().rev().copied().collect();
         Self::with_section_radii(points, rev(&self.radii), rev(&self.section_radii), self.method)
+            .with_section_areas(rev(&self.section_areas))
     }
 
     /// The centerline resampled at uniform arc length `step`: points at 0, step, 2 step, ...
@@ -131,13 +142,14 @@ impl Centerline {
             targets.clear();
         }
         let (mut points, mut radii, mut section_radii) = (Vec::new(), Vec::new(), Vec::new());
+        let mut areas = Vec::new();
         let mut i = 0;
         for s in targets {
             while i + 2 < self.len() && self.arc_length[i + 1] < s {
                 i += 1;
             }
-            let (p, r, q) = if self.len() == 1 {
-                (self.points[0], self.radii[0], self.section_radii[0])
+            let (p, r, q, area) = if self.len() == 1 {
+                (self.points[0], self.radii[0], self.section_radii[0], self.section_areas[0])
             } else {
                 let (s0, s1) = (self.arc_length[i], self.arc_length[i + 1]);
                 let w = if s1 > s0 { ((s - s0) / (s1 - s0)).clamp(0.0, 1.0) } else { 0.0 };
@@ -152,13 +164,16 @@ impl Centerline {
                     [lerp(a[0], b[0]), lerp(a[1], b[1]), lerp(a[2], b[2])],
                     lerp(self.radii[i], self.radii[i + 1]),
                     lerp(self.section_radii[i], self.section_radii[i + 1]),
+                    lerp(self.section_areas[i], self.section_areas[i + 1]),
                 )
             };
             points.push(p);
             radii.push(r);
             section_radii.push(q);
+            areas.push(area);
         }
-        Ok(Self::with_section_radii(points, radii, section_radii, self.method))
+        Ok(Self::with_section_radii(points, radii, section_radii, self.method)
+            .with_section_areas(areas))
     }
 }
 

@@ -192,7 +192,8 @@ fn branch_tree(
                 Method::Paper => {
                     let cl = centroid_centerline(mesh, &b.sections, Method::Paper);
                     let points = cl.points.iter().map(|&p| DVec3::from(p)).collect();
-                    RawLine { walls: vec![Vec::new(); cl.len()], points, radii: cl.radii }
+                    let walls = vec![Vec::new(); cl.len()];
+                    RawLine { walls, points, radii: cl.radii, areas: cl.section_areas }
                 }
                 Method::Planar => {
                     let start = match b.parent {
@@ -233,7 +234,8 @@ fn branch_tree(
                 raw.points.iter().map(|p| p.to_array()).collect(),
                 raw.radii,
                 Method::Paper,
-            ),
+            )
+            .with_section_areas(raw.areas),
             Method::Planar => finish(mesh, topology, raw),
         })
         .collect();

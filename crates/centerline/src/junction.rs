@@ -94,8 +94,8 @@ fn axis(line: &RawLine, at_end: bool) -> Option<(DVec3, DVec3)> {
 /// than its own radius or than the split was (the front's last piece before it), or while
 /// their sections are much wider than the branch's median (sections across the fork, which
 /// span several branches); the parent also its points at or beyond `j` along its axis, each
-/// child those behind it. The junction takes the radius of the nearest point kept and the
-/// wall-search seeds of the parent's last section.
+/// child those behind it. The junction takes the radius and section area of the nearest point
+/// kept and the wall-search seeds of the parent's last section.
 pub(crate) fn join(parent: &mut RawLine, children: &mut [&mut RawLine], j: DVec3) {
     let n = parent.points.len();
     let seeds = parent.walls.last().cloned().unwrap_or_default();
@@ -104,8 +104,10 @@ pub(crate) fn join(parent: &mut RawLine, children: &mut [&mut RawLine], j: DVec3
     let kept = trimmed(parent, j, reach, true, |p| (p - j).dot(d) < 0.0);
     truncate(parent, 0..kept);
     let r = parent.radii.last().copied().unwrap_or(0.0);
+    let area = parent.areas.last().copied().unwrap_or(0.0);
     parent.points.push(j);
     parent.radii.push(r);
+    parent.areas.push(area);
     parent.walls.push(seeds.clone());
     for child in children.iter_mut() {
         let n = child.points.len();
@@ -114,8 +116,10 @@ pub(crate) fn join(parent: &mut RawLine, children: &mut [&mut RawLine], j: DVec3
         let dropped = n - trimmed(child, j, reach, false, |p| (p - j).dot(away) > 0.0);
         truncate(child, dropped..n);
         let r = child.radii.first().copied().unwrap_or(0.0);
+        let area = child.areas.first().copied().unwrap_or(0.0);
         child.points.insert(0, j);
         child.radii.insert(0, r);
+        child.areas.insert(0, area);
         child.walls.insert(0, seeds.clone());
     }
 }
@@ -153,6 +157,7 @@ const WIDE: f64 = 1.25;
 fn truncate(line: &mut RawLine, keep: std::ops::Range<usize>) {
     line.points = line.points[keep.clone()].to_vec();
     line.radii = line.radii[keep.clone()].to_vec();
+    line.areas = line.areas[keep.clone()].to_vec();
     line.walls = line.walls[keep].to_vec();
 }
 

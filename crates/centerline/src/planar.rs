@@ -55,10 +55,14 @@ impl<'a> End<'a> {
         }
     }
 
-    fn section(self, mesh: &Mesh) -> (DVec3, f64) {
+    /// Centroid, mean radius and area (a ring has no polygon: π r²).
+    fn section(self, mesh: &Mesh) -> (DVec3, f64, f64) {
         match self {
             End::Loop(vs) => loop_section(mesh, vs),
-            End::Ring(vs) => ring(mesh, vs),
+            End::Ring(vs) => {
+                let (c, r) = ring(mesh, vs);
+                (c, r, std::f64::consts::PI * r * r)
+            }
         }
     }
 }
@@ -69,6 +73,7 @@ impl<'a> End<'a> {
 pub(crate) struct RawLine {
     pub points: Vec<DVec3>,
     pub radii: Vec<f64>,
+    pub areas: Vec<f64>,
     pub walls: Vec<Vec<VertexId>>,
 }
 
@@ -106,6 +111,7 @@ pub(crate) fn refine(
     }
     let mut points: Vec<Option<DVec3>> = stations.iter().map(|&k| Some(rings[k].0)).collect();
     let mut radii: Vec<f64> = stations.iter().map(|&k| rings[k].1).collect();
+    let mut areas: Vec<f64> = vec![0.0; stations.len()];
     // The vertex of each station's last cut nearest its centroid: where the search for its
     // wall distance starts.
     let mut wall_vertices: Vec<Option<VertexId>> = vec![None; stations.len()];
@@ -122,7 +128,7 @@ pub(crate) fn refine(
         let tangents = tangents(&line, &kept_radii);
         // The cuts of one pass are independent; each is a chain of dependent loads around
         // its loop, so two threads nearly halve the pass.
-        let cuts: Vec<Option<(DVec3, f64, Option<VertexId>)>> = kept
+        let cuts: Vec<Option<(DVec3, f64, f64, Option<VertexId>)>> = kept
             .par_iter()
             .zip(&tangents)
             .map(|(&i, &(t, bend))| {
@@ -163,17 +169,18 @@ pub(crate) fn refine(
                         let d = |v: u32| pos(VertexId(v)).distance_squared(centroid);
                         d(a).total_cmp(&d(b))
                     });
-                    Some((centroid, mean, nearest.map(VertexId)))
+                    Some((centroid, mean, area, nearest.map(VertexId)))
                 } else {
-                    Some((centroid, equivalent, None))
+                    Some((centroid, equivalent, area, None))
                 }
             })
             .collect();
         for (&i, cut) in kept.iter().zip(cuts) {
             match cut {
-                Some((centroid, mean, vertices)) => {
+                Some((centroid, mean, area, vertices)) => {
                     points[i] = Some(centroid);
                     radii[i] = mean;
+                    areas[i] = area;
                     wall_vertices[i] = vertices;
                 }
                 None => points[i] = None,
@@ -184,17 +191,20 @@ pub(crate) fn refine(
     let mut raw = RawLine {
         points: vec![inlet.0],
         radii: vec![inlet.1],
+        areas: vec![inlet.2],
         walls: vec![start.vertices().to_vec()],
     };
-    for ((p, r), w) in points.iter().zip(&radii).zip(&wall_vertices) {
+    for (i, p) in points.iter().enumerate() {
         if let Some(p) = p {
             raw.points.push(*p);
-            raw.radii.push(*r);
-            raw.walls.push(w.iter().copied().collect());
+            raw.radii.push(radii[i]);
+            raw.areas.push(areas[i]);
+            raw.walls.push(wall_vertices[i].iter().copied().collect());
         }
     }
     raw.points.push(outlet.0);
     raw.radii.push(outlet.1);
+    raw.areas.push(outlet.2);
     raw.walls.push(end.vertices().to_vec());
     raw
 }
@@ -219,6 +229,7 @@ pub(crate) fn finish(mesh: &Mesh, topology: &Topology, raw: RawLine) -> Centerli
         .collect();
     let points = out_points.iter().map(|p| p.to_array()).collect();
     Centerline::with_section_radii(points, inscribed, raw.radii, Method::Planar)
+        .with_section_areas(raw.areas)
 }
 
 /// Inlet point, the kept stations, outlet point.
@@ -268,8 +279,8 @@ pub(crate) fn ring(mesh: &Mesh, vs: &[VertexId]) -> (DVec3, f64) {
     (c, vs.iter().map(|&v| pos(v).distance(c)).sum::<f64>() / vs.len() as f64)
 }
 
-/// Centroid and mean radius of a boundary loop, as a polygon in its mean plane.
-fn loop_section(mesh: &Mesh, lp: &[VertexId]) -> (DVec3, f64) {
+/// Centroid, mean radius and area of a boundary loop, as a polygon in its mean plane.
+fn loop_section(mesh: &Mesh, lp: &[VertexId]) -> (DVec3, f64, f64) {
     let pts: Vec<DVec3> =
         lp.iter().map(|&v| DVec3::from(mesh.position(v).map(f64::from))).collect();
     let mean = pts.iter().copied().sum::<DVec3>() / pts.len() as f64;
@@ -279,7 +290,10 @@ fn loop_section(mesh: &Mesh, lp: &[VertexId]) -> (DVec3, f64) {
         .sum::<DVec3>()
         .try_normalize();
     match normal.and_then(|n| polygon_section(&pts, n)) {
-        Some(c) => (c.centroid, c.mean_radius),
-        None => (mean, pts.iter().map(|p| p.distance(mean)).sum::<f64>() / pts.len() as f64),
+        Some(c) => (c.centroid, c.mean_radius, c.area),
+        None => {
+            let r = pts.iter().map(|p| p.distance(mean)).sum::<f64>() / pts.len() as f64;
+            (mean, r, std::f64::consts::PI * r * r)
+        }
     }
 }

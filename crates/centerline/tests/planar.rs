@@ -62,6 +62,9 @@ fn radii_tangents_and_arc_length_describe_the_tube() {
         assert!((cl.radii[i] / params.radius - 1.0).abs() < 0.08, "radius {}", cl.radii[i]);
         let q = cl.section_radii[i];
         assert!((q / params.radius - 1.0).abs() < 0.01, "section radius {q}");
+        // The cut normal to the axis of a round tube: a disc.
+        let area = cl.section_areas[i] / (std::f64::consts::PI * params.radius.powi(2));
+        assert!((area - 1.0).abs() < 0.02, "section area {area} of the disc's");
         // The nearest vertex is no further than the mean wall (to within the wall's facets).
         assert!(cl.radii[i] <= 1.01 * q, "inscribed {} > mean {q}", cl.radii[i]);
     }

@@ -34,7 +34,10 @@ fn extract_writes_csv_from_inlet_to_outlet() {
     let mut lines = text.lines();
     assert_eq!(
         lines.next(),
-        Some("x,y,z,radius,arc_length,section_radius,tx,ty,tz,branch,parent,curvature,torsion")
+        Some(
+            "x,y,z,radius,arc_length,section_radius,tx,ty,tz,branch,parent,curvature,torsion,\
+             section_area"
+        )
     );
     let rows: Vec<Vec<f64>> =
         lines.map(|l| l.split(',').map(|v| v.parse().unwrap()).collect()).collect();

@@ -12,8 +12,8 @@ use crate::IoError;
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 #[non_exhaustive]
 pub enum CenterlineFormat {
-    /// `x,y,z,radius,arc_length,section_radius,tx,ty,tz,branch,parent,curvature,torsion`, one
-    /// row per point from inlet to outlet, branch after branch (the first five columns never
+    /// `x,y,z,radius,arc_length,section_radius,tx,ty,tz,branch,parent,curvature,torsion,section_area`,
+    /// one row per point from inlet to outlet, branch after branch (the first five columns never
     /// change; later ones are only ever appended). `parent` is the branch a branch leaves from, -1 for a
     /// root: a single tube is branch 0 with parent -1, and so is each piece of a mesh in
     /// several pieces.
@@ -35,7 +35,7 @@ pub enum CenterlineFormat {
     /// Wavefront OBJ: `v` per point and one `l` polyline per branch.
     Obj,
     /// VTK XML PolyData (ASCII), one line cell per branch, with the arrays VMTK's scripts
-    /// read: point data `MaximumInscribedSphereRadius`, `SectionRadius`, `Abscissas`,
+    /// read: point data `MaximumInscribedSphereRadius`, `SectionRadius`, `SectionArea`, `Abscissas`,
     /// `FrenetTangent`, `Curvature`, `Torsion`; cell data `CenterlineIds`, `ParentIds`,
     /// `Length`, `Tortuosity`.
     Vtp,
@@ -111,8 +111,10 @@ pub fn write_tree_to(
     for cl in &tree.branches {
         let n = cl.points.len();
         let lengths =
-            [cl.radii.len(), cl.section_radii.len(), cl.arc_length.len(), cl.tangents.len()];
-        if lengths.iter().any(|&l| l != n) {
+            [cl.radii.len(), cl.section_radii.len(), cl.arc_length.len(), cl.tangents.len()]
+                .into_iter()
+                .chain([cl.section_areas.len()]);
+        if lengths.into_iter().any(|l| l != n) {
             return invalid("centerline buffers differ in length");
         }
     }
@@ -175,15 +177,19 @@ fn obj(w: &mut dyn Write, branches: &[Centerline]) -> io::Result<()> {
 }
 
 fn csv(w: &mut dyn Write, tree: &CenterlineTree) -> io::Result<()> {
-    writeln!(w, "x,y,z,radius,arc_length,section_radius,tx,ty,tz,branch,parent,curvature,torsion")?;
+    writeln!(
+        w,
+        "x,y,z,radius,arc_length,section_radius,tx,ty,tz,branch,parent,curvature,torsion,\
+         section_area"
+    )?;
     for (b, cl) in tree.branches.iter().enumerate() {
         let parent = parent_id(tree.parents[b]);
         let g = cl.point_geometry();
         for i in 0..cl.len() {
             let ([x, y, z], [tx, ty, tz]) = (cl.points[i], cl.tangents[i]);
             let (r, s, q) = (cl.radii[i], cl.arc_length[i], cl.section_radii[i]);
-            let (k, t) = (g.curvature[i], g.torsion[i]);
-            writeln!(w, "{x},{y},{z},{r},{s},{q},{tx},{ty},{tz},{b},{parent},{k},{t}")?;
+            let (k, t, a) = (g.curvature[i], g.torsion[i], cl.section_areas[i]);
+            writeln!(w, "{x},{y},{z},{r},{s},{q},{tx},{ty},{tz},{b},{parent},{k},{t},{a}")?;
         }
     }
     Ok(())
@@ -238,6 +244,7 @@ fn json(w: &mut dyn Write, tree: &CenterlineTree, input: &InputCounts) -> io::Re
             "points": cl.points,
             "radii": cl.radii,
             "section_radii": cl.section_radii,
+            "section_areas": cl.section_areas,
             "arc_length": cl.arc_length,
             "tangents": cl.tangents,
             "parent": parent_id(parent),
@@ -289,6 +296,7 @@ fn vtp(w: &mut dyn Write, tree: &CenterlineTree) -> io::Result<()> {
     };
     per_point(w, "MaximumInscribedSphereRadius", &|b, i| branches[b].radii[i])?;
     per_point(w, "SectionRadius", &|b, i| branches[b].section_radii[i])?;
+    per_point(w, "SectionArea", &|b, i| branches[b].section_areas[i])?;
     per_point(w, "Abscissas", &|b, i| branches[b].arc_length[i])?;
     per_point(w, "Curvature", &|b, i| geometry[b].curvature[i])?;
     per_point(w, "Torsion", &|b, i| geometry[b].torsion[i])?;

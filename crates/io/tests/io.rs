@@ -680,12 +680,13 @@ fn centerline_csv() {
     let lines: Vec<&str> = csv.lines().collect();
     assert_eq!(
         lines[0],
-        "x,y,z,radius,arc_length,section_radius,tx,ty,tz,branch,parent,curvature,torsion"
+        "x,y,z,radius,arc_length,section_radius,tx,ty,tz,branch,parent,curvature,torsion,\
+         section_area"
     );
     assert_eq!(lines.len(), 6);
     // A straight line: no curvature, no torsion.
-    assert_eq!(lines[1], "0,0,0,1,0,1,0,0,1,0,-1,0,0");
-    assert_eq!(lines[5], "0,0,2,1,2,1,0,0,1,0,-1,0,0");
+    assert_eq!(lines[1], format!("0,0,0,1,0,1,0,0,1,0,-1,0,0,{}", std::f64::consts::PI));
+    assert_eq!(lines[5], format!("0,0,2,1,2,1,0,0,1,0,-1,0,0,{}", std::f64::consts::PI));
 }
 
 #[test]
