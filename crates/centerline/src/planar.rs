@@ -128,7 +128,7 @@ pub(crate) fn refine(
         let tangents = tangents(&line, &kept_radii);
         // The cuts of one pass are independent; each is a chain of dependent loads around
         // its loop, so two threads nearly halve the pass.
-        let cuts: Vec<Option<(DVec3, f64, f64, Option<VertexId>)>> = kept
+        let cuts: Vec<Option<Cut>> = kept
             .par_iter()
             .zip(&tangents)
             .map(|(&i, &(t, bend))| {
@@ -169,19 +169,19 @@ pub(crate) fn refine(
                         let d = |v: u32| pos(VertexId(v)).distance_squared(centroid);
                         d(a).total_cmp(&d(b))
                     });
-                    Some((centroid, mean, area, nearest.map(VertexId)))
+                    Some(Cut { centroid, radius: mean, area, wall: nearest.map(VertexId) })
                 } else {
-                    Some((centroid, equivalent, area, None))
+                    Some(Cut { centroid, radius: equivalent, area, wall: None })
                 }
             })
             .collect();
         for (&i, cut) in kept.iter().zip(cuts) {
             match cut {
-                Some((centroid, mean, area, vertices)) => {
-                    points[i] = Some(centroid);
-                    radii[i] = mean;
-                    areas[i] = area;
-                    wall_vertices[i] = vertices;
+                Some(cut) => {
+                    points[i] = Some(cut.centroid);
+                    radii[i] = cut.radius;
+                    areas[i] = cut.area;
+                    wall_vertices[i] = cut.wall;
                 }
                 None => points[i] = None,
             }
@@ -230,6 +230,15 @@ pub(crate) fn finish(mesh: &Mesh, topology: &Topology, raw: RawLine) -> Centerli
     let points = out_points.iter().map(|p| p.to_array()).collect();
     Centerline::with_section_radii(points, inscribed, raw.radii, Method::Planar)
         .with_section_areas(raw.areas)
+}
+
+/// A station's cut: its centroid, mean (or, before the last pass, equivalent) radius, area,
+/// and the vertex its wall distance search starts from (last pass only).
+struct Cut {
+    centroid: DVec3,
+    radius: f64,
+    area: f64,
+    wall: Option<VertexId>,
 }
 
 /// Inlet point, the kept stations, outlet point.
