@@ -264,6 +264,14 @@ fn json(w: &mut dyn Write, tree: &CenterlineTree, input: &InputCounts) -> io::Re
         "branch_count": branches.len(),
         "junction_count": tree.junctions.len(),
         "cycles_cut": tree.cycles_cut,
+        "branch_geometry": branches.iter().map(|cl| {
+            let g = cl.branch_geometry();
+            serde_json::json!({
+                "length": g.length,
+                "tortuosity": g.tortuosity,
+                "mean_curvature": g.mean_curvature,
+            })
+        }).collect::<Vec<_>>(),
         "method": branches.first().map_or("none", |cl| cl.method.name()),
         "input": { "vertices": input.vertices, "triangles": input.triangles },
     });

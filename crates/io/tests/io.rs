@@ -742,6 +742,10 @@ fn centerline_json_has_points_radii_and_summary() {
     assert_eq!(s["method"], "paper");
     assert_eq!(s["input"]["vertices"], 120);
     assert_eq!(s["input"]["triangles"], 236);
+    // A straight branch: its length, no tortuosity, no curvature.
+    let g = &s["branch_geometry"][0];
+    assert_eq!((g["length"].as_f64(), g["tortuosity"].as_f64()), (Some(2.0), Some(0.0)));
+    assert_eq!(g["mean_curvature"].as_f64(), Some(0.0));
 }
 
 #[test]
