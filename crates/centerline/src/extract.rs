@@ -164,7 +164,7 @@ pub fn extract_tree_with_topology(
     if front.unreached_outlets > 0 {
         return Err(unsupported());
     }
-    if front.branches.len() == 1 && loops.len() <= 2 {
+    if front.len() == 1 && loops.len() <= 2 {
         let cl = match options.method {
             Method::Paper => centroid_centerline(mesh, &sections, Method::Paper),
             Method::Planar => planar_centerline(mesh, topology, &ends, &sections),
@@ -183,10 +183,10 @@ fn branch_tree(
     front: FrontTree,
     method: Method,
 ) -> CenterlineTree {
-    let mut raws: Vec<RawLine> = front
-        .branches
-        .par_iter()
+    let mut raws: Vec<RawLine> = (0..front.len())
+        .into_par_iter()
         .map(|b| {
+            let b = &front.branch(b, outlets);
             let csr = b.sections.as_csr();
             match method {
                 Method::Paper => {
@@ -209,7 +209,7 @@ fn branch_tree(
             }
         })
         .collect();
-    let parents: Vec<Option<usize>> = front.branches.iter().map(|b| b.parent).collect();
+    let parents = front.parents.clone();
     let mut junctions = Vec::new();
     for p in 0..raws.len() {
         let children: Vec<usize> = (0..raws.len()).filter(|&c| parents[c] == Some(p)).collect();

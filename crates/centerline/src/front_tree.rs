@@ -1,8 +1,19 @@
 //! The breadth-first front split into branches where it splits: the level sets' graph.
 
 use lumen_mesh::{Csr, Mesh, Topology, VertexId};
+use rayon::prelude::*;
 
 use crate::Sections;
+
+/// A union-find root, halving the path.
+fn find(dsu: &mut [u32], mut i: u32) -> u32 {
+    while dsu[i as usize] != i {
+        let up = dsu[dsu[i as usize] as usize];
+        dsu[i as usize] = up;
+        i = up;
+    }
+    i
+}
 
 /// The sections of one branch of the front, in order from where it starts.
 #[derive(Clone, Debug, PartialEq)]
@@ -20,7 +31,14 @@ pub(crate) struct BranchSections {
 /// cycle round a handle; the later piece's branch ends there).
 #[derive(Clone, Debug, PartialEq)]
 pub(crate) struct FrontTree {
-    pub branches: Vec<BranchSections>,
+    /// Every piece of every level.
+    pieces: Csr<VertexId>,
+    /// Each branch's pieces, in order.
+    chains: Vec<Vec<u32>>,
+    /// The branch each branch split from.
+    pub parents: Vec<Option<usize>>,
+    /// The outlet each branch ends at.
+    ends: Vec<Option<usize>>,
     pub meetings: usize,
     /// Outlets the front never came next to (they are on another component).
     pub unreached_outlets: usize,
@@ -36,11 +54,13 @@ const NONE: u32 = u32::MAX;
 /// before that it touches. A chain of single pieces is a branch; where a piece has several
 /// children a branch ends and each child starts one. Irregular meshes make short-lived
 /// pieces (a vertex every neighbour of which the front has already reached; a bump of the
-/// wall): a child subtree that reaches no outlet and ends within the parent ring's mean
-/// radius is pruned, its vertices left out. A piece touching two of the level before (the
-/// front meeting itself round a handle) continues the first one's branch; the other ends.
+/// wall, a notch beside an oblique outlet): a child subtree that reaches no outlet is pruned
+/// unless it lasts `MIN_LEVELS` levels and the tube's radius there, its vertices left out.
+/// A piece touching two of the level before (the front meeting itself round a handle)
+/// continues the first one's branch; the other ends.
 ///
-/// O(V + E): one union-find pass over the edges within levels, one over those between them.
+/// O(V + E): one pass over every vertex's edges (union-find within its level, the level
+/// before for the parents), the levels in parallel.
 pub(crate) fn front_tree(
     mesh: &Mesh,
     topology: &Topology,
@@ -51,97 +71,111 @@ pub(crate) fn front_tree(
     let held: usize = outlets.iter().map(|o| o.len()).sum();
     let levels = if held > 0 { sections.len() - 1 } else { sections.len() };
     let csr = sections.as_csr();
-    let mut level = vec![NONE; n];
-    for k in 0..levels {
-        for &v in csr.group(k) {
-            level[v.idx()] = k as u32;
-        }
+    let offsets = &csr.offsets()[..=levels];
+    let queue = &csr.values()[..offsets[levels] as usize];
+    // Everything below is indexed by position in the front's queue, where each level is a
+    // contiguous run: the union-find of a level touches only its own run (it stays in cache),
+    // and one lookup tells whether a neighbour is in the level or the one before.
+    let mut pos = vec![NONE; n];
+    for (i, &v) in queue.iter().enumerate() {
+        pos[v.idx()] = i as u32;
     }
-
-    // Pieces: union-find over edges within a level, then one node per root.
-    let mut dsu: Vec<u32> = (0..n as u32).collect();
-    let find = |dsu: &mut Vec<u32>, mut v: u32| {
-        while dsu[v as usize] != v {
-            let up = dsu[dsu[v as usize] as usize];
-            dsu[v as usize] = up;
-            v = up;
-        }
-        v
-    };
+    let mut dsu: Vec<u32> = vec![0; queue.len()];
+    // The lowest and highest positions each vertex touches in the level before.
+    let mut up = vec![(NONE, 0u32); queue.len()];
+    // Levels are independent: their runs of `dsu` and `up` are split apart and done in
+    // parallel, each edge within a level once (from its later end).
+    let mut runs = Vec::with_capacity(levels);
+    let (mut dsu_rest, mut up_rest) = (&mut dsu[..], &mut up[..]);
     for k in 0..levels {
-        for &v in csr.group(k) {
-            topology.for_each_neighbour(v, |w| {
-                if level[w.idx()] == k as u32 {
-                    let (a, b) = (find(&mut dsu, v.0), find(&mut dsu, w.0));
-                    if a != b {
-                        dsu[a.max(b) as usize] = a.min(b);
-                    }
+        let len = (offsets[k + 1] - offsets[k]) as usize;
+        let (d, dr) = std::mem::take(&mut dsu_rest).split_at_mut(len);
+        let (u, ur) = std::mem::take(&mut up_rest).split_at_mut(len);
+        (dsu_rest, up_rest) = (dr, ur);
+        runs.push((k, d, u));
+    }
+    runs.into_par_iter().with_min_len(16).for_each(|(k, dsu, up)| {
+        let (a, b) = (offsets[k], offsets[k + 1]);
+        let before = offsets[k.saturating_sub(1)];
+        dsu.iter_mut().zip(0..).for_each(|(x, i)| *x = i);
+        for i in a..b {
+            let local = i - a;
+            topology.for_each_neighbour(queue[i as usize], |w| {
+                let j = pos[w.idx()];
+                if j >= a && j < i {
+                    let (x, y) = (find(dsu, local), find(dsu, j - a));
+                    dsu[x.max(y) as usize] = x.min(y);
+                } else if j < a && j >= before {
+                    let u = &mut up[local as usize];
+                    *u = (u.0.min(j), if u.0 == NONE { j } else { u.1.max(j) });
                 }
             });
         }
-    }
-    let mut node_of = vec![NONE; n];
+        // Roots as global positions, for the pass below.
+        for x in dsu.iter_mut() {
+            *x += a;
+        }
+    });
+    // One node per union-find root; a root is its run's lowest position, so it is met first.
+    let mut node_at = vec![NONE; queue.len()];
     let mut node_level: Vec<u32> = Vec::new();
     let mut node_start: Vec<u32> = Vec::new();
-    let mut members: Vec<VertexId> = Vec::with_capacity(csr.values().len());
+    let mut members: Vec<VertexId> = vec![VertexId::NONE; queue.len()];
     for k in 0..levels {
+        let (a, b) = (offsets[k], offsets[k + 1]);
         let first = node_level.len() as u32;
-        let group = csr.group(k);
-        for &v in group {
-            let root = find(&mut dsu, v.0);
-            if node_of[root as usize] == NONE {
-                node_of[root as usize] = node_level.len() as u32;
+        for i in a..b {
+            let root = find(&mut dsu, i);
+            if root == i {
+                node_at[i as usize] = node_level.len() as u32;
                 node_level.push(k as u32);
+            } else {
+                node_at[i as usize] = node_at[root as usize];
             }
-            node_of[v.idx()] = node_of[root as usize];
         }
         // Counting sort of the level's vertices by node.
-        let count = node_level.len() as u32 - first;
-        let mut starts = vec![0u32; count as usize + 1];
-        for &v in group {
-            starts[(node_of[v.idx()] - first) as usize + 1] += 1;
+        let count = (node_level.len() as u32 - first) as usize;
+        let mut starts = vec![0u32; count + 1];
+        for i in a..b {
+            starts[(node_at[i as usize] - first) as usize + 1] += 1;
         }
-        for i in 0..count as usize {
-            starts[i + 1] += starts[i];
+        for c in 0..count {
+            starts[c + 1] += starts[c];
         }
-        let base = members.len() as u32;
-        node_start.extend(starts[..count as usize].iter().map(|s| base + s));
-        members.resize(members.len() + group.len(), VertexId::NONE);
-        for &v in group {
-            let slot = &mut starts[(node_of[v.idx()] - first) as usize];
-            members[(base + *slot) as usize] = v;
+        node_start.extend(starts[..count].iter().map(|s| a + s));
+        for i in a..b {
+            let slot = &mut starts[(node_at[i as usize] - first) as usize];
+            members[(a + *slot) as usize] = queue[i as usize];
             *slot += 1;
         }
     }
     let nodes = node_level.len();
-    node_start.push(members.len() as u32);
+    node_start.push(queue.len() as u32);
     let pieces = Csr::from_parts(node_start, members);
+    let node_of = |v: VertexId| {
+        let i = pos[v.idx()];
+        (i != NONE).then(|| node_at[i as usize])
+    };
 
-    // Parents: the lowest-numbered piece of the level before that a piece touches.
+    // Parents: the lowest-numbered piece of the level before that a piece touches; a second
+    // one is the front meeting itself.
     let mut parent = vec![NONE; nodes];
     let mut second_parent = vec![NONE; nodes];
-    for (d, piece) in pieces.iter().enumerate() {
-        let k = node_level[d];
-        if k == 0 {
+    for (i, &(lo, hi)) in up.iter().enumerate() {
+        if lo == NONE {
             continue;
         }
-        let mut second = NONE;
-        for &v in piece {
-            topology.for_each_neighbour(v, |w| {
-                if level[w.idx()] == k - 1 {
-                    let p = node_of[w.idx()];
-                    if parent[d] == NONE || p < parent[d] {
-                        if parent[d] != NONE {
-                            second = parent[d];
-                        }
-                        parent[d] = p;
-                    } else if p != parent[d] {
-                        second = p;
-                    }
+        let d = node_at[i] as usize;
+        for p in [node_at[lo as usize], node_at[hi as usize]] {
+            if parent[d] == NONE || p < parent[d] {
+                if parent[d] != NONE {
+                    second_parent[d] = parent[d];
                 }
-            });
+                parent[d] = p;
+            } else if p != parent[d] {
+                second_parent[d] = p;
+            }
         }
-        second_parent[d] = second;
     }
 
     // The outlet each loop ends: the last piece touching it (of those `allowed`).
@@ -152,7 +186,7 @@ pub(crate) fn front_tree(
             let mut last = NONE;
             for &u in lp.iter() {
                 topology.for_each_neighbour(u, |w| {
-                    let d = node_of[w.idx()];
+                    let d = node_of(w).unwrap_or(NONE);
                     if d != NONE
                         && allowed(d)
                         && (last == NONE || node_level[d as usize] > node_level[last as usize])
@@ -181,21 +215,20 @@ pub(crate) fn front_tree(
             reaches[p as usize] |= reaches[d];
         }
     }
-    // The tube's radius where each piece is: its ring's mean radius averaged back along its
-    // ancestors over about one radius of travel, so a partial ring (beside an oblique outlet,
-    // at a fork) does not set it alone.
-    let hop = mean_edge_length(mesh, topology, &pieces);
-    let mut tube_radius = vec![0.0f64; nodes];
-    for d in 0..nodes {
-        let r = mean_radius(mesh, pieces.group(d));
-        tube_radius[d] = match parent[d] {
-            NONE => r,
-            p => {
-                let before = tube_radius[p as usize];
-                before + (r - before) * (hop / before.max(f64::MIN_POSITIVE)).min(1.0)
-            }
-        };
-    }
+    // The tube's radius at a piece: its ring's and its ancestors' mean radii averaged over
+    // `TUBE_LEVELS` levels, so a partial ring (beside an oblique outlet, at a fork) does not
+    // set it alone. Only asked where the front splits, as is the front's step.
+    let tube_radius = |d: u32| {
+        let (mut sum, mut count, mut x) = (0.0, 0, d);
+        while x != NONE && count < TUBE_LEVELS {
+            sum += mean_radius(mesh, pieces.group(x as usize));
+            count += 1;
+            x = parent[x as usize];
+        }
+        sum / count.max(1) as f64
+    };
+    let hop = std::cell::OnceCell::new();
+    let hop = || *hop.get_or_init(|| mean_edge_length(mesh, topology, &pieces));
     let mut children = vec![0u32; nodes];
     for &p in &parent {
         if p != NONE {
@@ -213,7 +246,7 @@ pub(crate) fn front_tree(
         } else if children[p as usize] == 1 || (reaches[d] && height[d] + 1 >= MIN_OUTLET_LEVELS) {
             true
         } else {
-            height[d] + 1 >= MIN_LEVELS && (height[d] + 1) as f64 * hop >= tube_radius[p as usize]
+            height[d] + 1 >= MIN_LEVELS && (height[d] + 1) as f64 * hop() >= tube_radius(p)
         };
         if keep[d] && p != NONE {
             kept_children[p as usize] += 1;
@@ -244,25 +277,44 @@ pub(crate) fn front_tree(
         branch_of[d] = b;
         branch_nodes[b as usize].push(d as u32);
     }
-    let branches = branch_nodes
+    let ends = branch_nodes
         .iter()
-        .zip(branch_parent)
-        .map(|(chain, parent)| {
+        .map(|chain| {
             let last = *chain.last().expect("a branch has a piece") as usize;
-            let outlet = (outlet_of[last] != NONE).then(|| outlet_of[last] as usize);
-            let mut out = Csr::with_capacity(chain.len() + 1, 0);
-            for &d in chain {
-                pieces.group(d as usize).iter().for_each(|&v| out.push_value(v));
-                out.close_group();
-            }
-            if let Some(j) = outlet {
-                outlets[j].iter().for_each(|&v| out.push_value(v));
-                out.close_group();
-            }
-            BranchSections { sections: Sections::from_csr(out), parent, outlet }
+            (outlet_of[last] != NONE).then(|| outlet_of[last] as usize)
         })
         .collect();
-    FrontTree { branches, meetings, unreached_outlets }
+    FrontTree {
+        pieces,
+        chains: branch_nodes,
+        parents: branch_parent,
+        ends,
+        meetings,
+        unreached_outlets,
+    }
+}
+
+impl FrontTree {
+    /// Number of branches.
+    pub fn len(&self) -> usize {
+        self.chains.len()
+    }
+
+    /// Branch `b`'s sections (copied out: only a tree needs them one by one).
+    pub fn branch(&self, b: usize, outlets: &[&[VertexId]]) -> BranchSections {
+        let chain = &self.chains[b];
+        let outlet = self.ends[b];
+        let mut out = Csr::with_capacity(chain.len() + 1, 0);
+        for &d in chain {
+            self.pieces.group(d as usize).iter().for_each(|&v| out.push_value(v));
+            out.close_group();
+        }
+        if let Some(j) = outlet {
+            outlets[j].iter().for_each(|&v| out.push_value(v));
+            out.close_group();
+        }
+        BranchSections { sections: Sections::from_csr(out), parent: self.parents[b], outlet }
+    }
 }
 
 /// Mean length of the edges from the vertices of every 16th piece: the front's step.
@@ -296,6 +348,9 @@ fn mean_radius(mesh: &Mesh, vs: &[VertexId]) -> f64 {
     let d = |p: [f64; 3]| (0..3).map(|k| (p[k] - c[k]).powi(2)).sum::<f64>().sqrt();
     vs.iter().map(|&v| d(pos(v))).sum::<f64>() / vs.len().max(1) as f64
 }
+
+/// Levels over which the tube's radius at a fork is averaged.
+const TUBE_LEVELS: usize = 16;
 
 /// Fewest levels a child that reaches an outlet must last to be kept: a one-level piece
 /// beside a loop is a notch of the front where it passes a hole or flap in the wall.
