@@ -100,11 +100,15 @@ pub(crate) fn front_tree(
         dsu.iter_mut().zip(0..).for_each(|(x, i)| *x = i);
         for i in a..b {
             let local = i - a;
+            // Earlier vertices link only below themselves, so `i` starts as a root; `root`
+            // follows its tree's root as it is joined to others.
+            let mut root = local;
             topology.for_each_neighbour(queue[i as usize], |w| {
                 let j = pos[w.idx()];
                 if j >= a && j < i {
-                    let (x, y) = (find(dsu, local), find(dsu, j - a));
-                    dsu[x.max(y) as usize] = x.min(y);
+                    let other = find(dsu, j - a);
+                    dsu[root.max(other) as usize] = root.min(other);
+                    root = root.min(other);
                 } else if j < a && j >= before {
                     let u = &mut up[local as usize];
                     *u = (u.0.min(j), if u.0 == NONE { j } else { u.1.max(j) });
