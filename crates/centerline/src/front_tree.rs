@@ -363,3 +363,82 @@ const MIN_OUTLET_LEVELS: u32 = 2;
 /// Fewest levels a child that reaches no outlet must last to be kept, whatever the radius:
 /// one or two levels are the mesh's irregularity, not a branch.
 const MIN_LEVELS: u32 = 3;
+
+#[cfg(test)]
+mod tests {
+    use std::collections::BTreeSet;
+
+    use lumen_mesh::{Topology, VertexId};
+    use lumen_synth::{irregular_helix, y_bifurcation, HelixParams, YParams};
+
+    use super::front_tree;
+    use crate::{end_sections, sections, EndSections};
+
+    /// The pieces of every level by a plain search per level: sets of vertices, per level.
+    fn slow_pieces(topology: &Topology, levels: &[&[VertexId]]) -> Vec<BTreeSet<Vec<u32>>> {
+        levels
+            .iter()
+            .map(|level| {
+                let inside: BTreeSet<u32> = level.iter().map(|v| v.0).collect();
+                let mut seen = BTreeSet::new();
+                let mut pieces = BTreeSet::new();
+                for &start in level.iter() {
+                    if !seen.insert(start.0) {
+                        continue;
+                    }
+                    let (mut piece, mut stack) = (vec![start.0], vec![start]);
+                    while let Some(v) = stack.pop() {
+                        for w in topology.neighbours(v) {
+                            if inside.contains(&w.0) && seen.insert(w.0) {
+                                piece.push(w.0);
+                                stack.push(w);
+                            }
+                        }
+                    }
+                    piece.sort_unstable();
+                    pieces.insert(piece);
+                }
+                pieces
+            })
+            .collect()
+    }
+
+    #[test]
+    fn pieces_are_the_levels_components() {
+        let helix = irregular_helix(&HelixParams { triangles: 5_000, ..HelixParams::default() });
+        let y = y_bifurcation(&YParams { triangles: 20_000, ..YParams::default() });
+        for mesh in [helix.unwrap().mesh, y.unwrap().mesh] {
+            let topology = Topology::build(&mesh).unwrap();
+            let loops = topology.boundary_loops();
+            let (inlet, outlets): (Vec<VertexId>, Vec<&[VertexId]>) = if loops.len() == 2 {
+                let ends = end_sections(&mesh, loops, false);
+                (ends.inlet, vec![loops.group(1)])
+            } else {
+                (loops.group(0).to_vec(), (1..loops.len()).map(|i| loops.group(i)).collect())
+            };
+            let held: Vec<VertexId> = outlets.concat();
+            let ends = EndSections { inlet, outlet: held };
+            let s = sections(&mesh, &topology, &ends);
+            let tree = front_tree(&mesh, &topology, &s, &outlets);
+            let levels: Vec<&[VertexId]> = s.iter().take(s.len() - 1).collect();
+            let expected = slow_pieces(&topology, &levels);
+            let mut got = vec![BTreeSet::new(); levels.len()];
+            let mut at = 0;
+            for (k, level) in levels.iter().enumerate() {
+                let mut total = 0;
+                while total < level.len() {
+                    let mut piece: Vec<u32> = tree.pieces.group(at).iter().map(|v| v.0).collect();
+                    total += piece.len();
+                    piece.sort_unstable();
+                    got[k].insert(piece);
+                    at += 1;
+                }
+            }
+            assert_eq!(got, expected);
+            // The Y's front does split.
+            if loops.len() > 2 {
+                assert!(expected.iter().any(|pieces| pieces.len() == 2));
+            }
+        }
+    }
+}
