@@ -332,14 +332,15 @@ pub fn default_output(mesh: &Path, ext: &str) -> PathBuf {
     PathBuf::from(format!("{}_centerline.{ext}", stem.as_deref().unwrap_or("mesh")))
 }
 
-fn refuse_overwriting_input(input: &Path, output: &Path) -> Result<()> {
+/// Refuses an output path that is an input file.
+pub(crate) fn refuse_overwriting_input(input: &Path, output: &Path) -> Result<()> {
     let same = match (input.canonicalize(), output.canonicalize()) {
         (Ok(a), Ok(b)) => a == b,
         _ => false,
     };
     if same {
         return Err(BadInput(format!(
-            "output {} is the input mesh; choose another path with -o",
+            "output {} is an input; choose another path with -o",
             output.display()
         ))
         .into());

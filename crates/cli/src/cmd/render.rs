@@ -8,7 +8,7 @@ use lumen_centerline::{extract_tree, CenterlineError, CenterlineTree, Method, Op
 use lumen_io::{read_mesh, write_atomic};
 use lumen_mesh::{Components, Mesh};
 
-use crate::cmd::extract::parse_method;
+use crate::cmd::extract::{parse_method, refuse_overwriting_input};
 use crate::exit::BadInput;
 use crate::progress::Progress;
 use crate::render::{figure_png, figure_svg, png, read_branches, Branches, RenderError, Style};
@@ -60,9 +60,9 @@ pub fn run(args: Args) -> Result<()> {
     if !(crate::render::layout::MIN_WIDTH..=crate::render::layout::MAX_WIDTH).contains(&args.size) {
         return Err(bad(RenderError::Width { width: args.size }));
     }
-    refuse_overwriting(&args.mesh, &args.output)?;
+    refuse_overwriting_input(&args.mesh, &args.output)?;
     if let Some(cl) = &args.centerline {
-        refuse_overwriting(cl, &args.output)?;
+        refuse_overwriting_input(cl, &args.output)?;
     }
     let progress = Progress::start(format!("reading {}", args.mesh.display()), args.quiet);
     let mesh = read_mesh(&args.mesh).with_context(|| format!("reading {}", args.mesh.display()))?;
@@ -149,21 +149,6 @@ fn bad(e: RenderError) -> anyhow::Error {
         RenderError::Io(io) => io.into(),
         e => BadInput(e.to_string()).into(),
     }
-}
-
-fn refuse_overwriting(input: &Path, output: &Path) -> Result<()> {
-    let same = match (input.canonicalize(), output.canonicalize()) {
-        (Ok(a), Ok(b)) => a == b,
-        _ => false,
-    };
-    if same {
-        return Err(BadInput(format!(
-            "output {} is an input; choose another path with -o",
-            output.display()
-        ))
-        .into());
-    }
-    Ok(())
 }
 
 fn file_name(path: &Path) -> String {

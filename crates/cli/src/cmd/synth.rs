@@ -7,7 +7,7 @@ use clap::Subcommand;
 use lumen_io::write_mesh;
 use lumen_synth::{
     binary_tree, capped_helix, closed_colon, colon, irregular_helix, structured_helix,
-    y_bifurcation, Caps, ColonParams, HelixParams, TreeParams, TreeTube, Tube, YParams,
+    y_bifurcation, Caps, ColonParams, HelixParams, SynthError, TreeParams, TreeTube, Tube, YParams,
 };
 
 use crate::progress::Progress;
@@ -205,15 +205,12 @@ pub fn run(args: Args) -> Result<()> {
                 triangles: h.triangles,
                 seed: h.seed,
             };
-            let progress =
-                Progress::start(format!("generating {}", h.out.output.display()), h.out.quiet);
-            let tube = match (h.irregular, h.closed, h.blind) {
-                (false, ..) => structured_helix(&params)?,
-                (true, true, _) => capped_helix(&params, Caps::Closed)?,
-                (true, _, true) => capped_helix(&params, Caps::Blind)?,
-                (true, false, false) => irregular_helix(&params)?,
-            };
-            drop(progress);
+            let tube = generating(&h.out, || match (h.irregular, h.closed, h.blind) {
+                (false, ..) => structured_helix(&params),
+                (true, true, _) => capped_helix(&params, Caps::Closed),
+                (true, _, true) => capped_helix(&params, Caps::Blind),
+                (true, false, false) => irregular_helix(&params),
+            })?;
             write(&tube, &h.out)
         }
         Shape::Colon(c) => {
@@ -225,10 +222,17 @@ pub fn run(args: Args) -> Result<()> {
                 fold_amplitude: c.fold_amplitude,
                 fold_period: c.fold_period,
             };
-            let progress =
-                Progress::start(format!("generating {}", c.out.output.display()), c.out.quiet);
-            let tube = if c.closed { closed_colon(&params)? } else { colon(&params)? };
-            drop(progress);
+            let tube =
+                generating(
+                    &c.out,
+                    || {
+                        if c.closed {
+                            closed_colon(&params)
+                        } else {
+                            colon(&params)
+                        }
+                    },
+                )?;
             write(&tube, &c.out)
         }
         Shape::Y(y) => {
@@ -243,10 +247,7 @@ pub fn run(args: Args) -> Result<()> {
                 seed: y.seed,
                 closed: y.closed,
             };
-            let progress =
-                Progress::start(format!("generating {}", y.out.output.display()), y.out.quiet);
-            let tree = y_bifurcation(&params)?;
-            drop(progress);
+            let tree = generating(&y.out, || y_bifurcation(&params))?;
             write_tree(&tree, &y.out)
         }
         Shape::Tree(t) => {
@@ -260,13 +261,16 @@ pub fn run(args: Args) -> Result<()> {
                 seed: t.seed,
                 closed: t.closed,
             };
-            let progress =
-                Progress::start(format!("generating {}", t.out.output.display()), t.out.quiet);
-            let tree = binary_tree(&params)?;
-            drop(progress);
+            let tree = generating(&t.out, || binary_tree(&params))?;
             write_tree(&tree, &t.out)
         }
     }
+}
+
+/// Runs a generator with a spinner naming its output.
+fn generating<T>(out: &OutputArgs, f: impl FnOnce() -> Result<T, SynthError>) -> Result<T> {
+    let _progress = Progress::start(format!("generating {}", out.output.display()), out.quiet);
+    Ok(f()?)
 }
 
 fn write(tube: &Tube, out: &OutputArgs) -> Result<()> {
