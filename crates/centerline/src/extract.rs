@@ -17,7 +17,8 @@ use crate::{
 pub struct Options {
     /// The algorithm.
     pub method: Method,
-    /// Swap inlet and outlet.
+    /// Swap inlet and outlet (of a surface with two ends; a tree's inlet is chosen with
+    /// `inlet`).
     pub reverse: bool,
     /// Which end the centerline starts from (by default the longer boundary loop, or the
     /// open end of a blind tube); applied before `reverse`.

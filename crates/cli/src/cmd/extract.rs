@@ -51,7 +51,8 @@ pub struct Args {
     /// Resample the centerline at uniform arc length S (in the mesh's units).
     #[arg(long, value_name = "S")]
     step: Option<f64>,
-    /// Swap inlet and outlet (by default the inlet is the larger boundary loop).
+    /// Swap inlet and outlet (by default the inlet is the larger boundary loop; with more
+    /// than two loops, pick the inlet with --inlet instead).
     #[arg(long)]
     reverse: bool,
     /// Start from boundary loop N (numbered as `lumen info` lists them), or from the end
