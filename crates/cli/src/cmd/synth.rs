@@ -14,6 +14,11 @@ use crate::progress::Progress;
 
 /// Arguments of `lumen synth`.
 #[derive(clap::Args)]
+#[command(
+    after_help = "Examples:\n  lumen synth helix --irregular --triangles 100000 -o helix.ply --truth t.csv\n  \
+                        lumen synth colon --closed --triangles 1000000 --seed 1 -o colon.ply\n  \
+                        lumen synth tree --triangles 100000 -o tree.ply --truth tree.csv"
+)]
 pub struct Args {
     #[command(subcommand)]
     shape: Shape,
