@@ -52,7 +52,7 @@ fn dist2(p: [f64; 3], q: [f64; 3]) -> f64 {
 }
 
 /// Length of the closed polyline through the vertices in order.
-fn perimeter(mesh: &Mesh, cycle: &[VertexId]) -> f64 {
+pub(crate) fn perimeter(mesh: &Mesh, cycle: &[VertexId]) -> f64 {
     let n = cycle.len();
     (0..n).map(|i| dist2(pos(mesh, cycle[i]), pos(mesh, cycle[(i + 1) % n])).sqrt()).sum()
 }

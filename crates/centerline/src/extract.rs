@@ -4,9 +4,10 @@ use glam::DVec3;
 use lumen_mesh::{Components, Csr, Mesh, Topology, VertexId};
 use rayon::prelude::*;
 
+use crate::clustering::perimeter;
 use crate::front_tree::{front_tree, FrontTree};
 use crate::junction::{join, junction};
-use crate::planar::{finish, refine, End, RawLine};
+use crate::planar::{finish, refine, ring, End, RawLine};
 use crate::{
     centroid_centerline, end_sections, far_ends, planar_centerline, sections, Centerline,
     CenterlineError, CenterlineTree, EndSections, Junction, Method,
@@ -47,13 +48,7 @@ fn choose(
     ends: EndSections,
     choice: Inlet,
 ) -> Result<EndSections, CenterlineError> {
-    let centroid = |vs: &[VertexId]| {
-        let sum = vs.iter().fold([0.0f64; 3], |s, &v| {
-            let p = mesh.position(v);
-            [s[0] + p[0] as f64, s[1] + p[1] as f64, s[2] + p[2] as f64]
-        });
-        sum.map(|c| c / vs.len().max(1) as f64)
-    };
+    let centroid = |vs: &[VertexId]| ring(mesh, vs).0.to_array();
     let swap = match choice {
         Inlet::Loop(n) => {
             let Some(&first) = (n < loops.len()).then(|| loops.group(n).first()).flatten() else {
@@ -258,14 +253,8 @@ fn choose_loop(
         }),
         Inlet::Near(p) => {
             let p = DVec3::from(p);
-            let d = |i: usize| crate::planar::ring(mesh, loops.group(i)).0.distance_squared(p);
+            let d = |i: usize| ring(mesh, loops.group(i)).0.distance_squared(p);
             Ok((0..loops.len()).min_by(|&a, &b| d(a).total_cmp(&d(b))).expect("loops"))
         }
     }
-}
-
-/// Length of a boundary loop, closed.
-fn perimeter(mesh: &Mesh, lp: &[VertexId]) -> f64 {
-    let pos = |v: VertexId| DVec3::from(mesh.position(v).map(f64::from));
-    (0..lp.len()).map(|i| pos(lp[i]).distance(pos(lp[(i + 1) % lp.len()]))).sum()
 }

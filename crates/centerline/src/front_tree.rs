@@ -3,6 +3,7 @@
 use lumen_mesh::{Csr, Mesh, Topology, VertexId};
 use rayon::prelude::*;
 
+use crate::planar::ring;
 use crate::Sections;
 
 /// A union-find root, halving the path.
@@ -225,7 +226,7 @@ pub(crate) fn front_tree(
     let tube_radius = |d: u32| {
         let (mut sum, mut count, mut x) = (0.0, 0, d);
         while x != NONE && count < TUBE_LEVELS {
-            sum += mean_radius(mesh, pieces.group(x as usize));
+            sum += ring(mesh, pieces.group(x as usize)).1;
             count += 1;
             x = parent[x as usize];
         }
@@ -339,18 +340,6 @@ fn mean_edge_length(mesh: &Mesh, topology: &Topology, pieces: &Csr<VertexId>) ->
     } else {
         sum / count as f64
     }
-}
-
-/// Mean distance of the vertices from their centroid.
-fn mean_radius(mesh: &Mesh, vs: &[VertexId]) -> f64 {
-    let pos = |v: VertexId| mesh.position(v).map(f64::from);
-    let c = vs.iter().fold([0.0; 3], |s, &v| {
-        let p = pos(v);
-        [s[0] + p[0], s[1] + p[1], s[2] + p[2]]
-    });
-    let c = c.map(|x| x / vs.len().max(1) as f64);
-    let d = |p: [f64; 3]| (0..3).map(|k| (p[k] - c[k]).powi(2)).sum::<f64>().sqrt();
-    vs.iter().map(|&v| d(pos(v))).sum::<f64>() / vs.len().max(1) as f64
 }
 
 /// Levels over which the tube's radius at a fork is averaged.

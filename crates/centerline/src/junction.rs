@@ -19,7 +19,7 @@ pub(crate) fn junction(
 ) -> DVec3 {
     let n = parent.points.len();
     let split = parent.points[n - 1];
-    let r = median(parent.radii[1..(n - 1).max(1)].to_vec());
+    let r = inner_median(parent);
     let seeds = parent.walls.last().map_or(&[][..], Vec::as_slice);
     let inside = |j: &DVec3| wall_distance(mesh, topology, *j, seeds.iter().copied()) >= 0.5 * r;
     let axes = junction_point(parent, children).filter(|j| j.distance(split) < 3.0 * r);
@@ -62,8 +62,8 @@ fn axis(line: &RawLine, at_end: bool) -> Option<(DVec3, DVec3)> {
     if n < 4 {
         return None;
     }
-    let inner: Vec<usize> = if at_end { (1..n - 1).rev().collect() } else { (1..n - 1).collect() };
-    let r = median(inner.iter().map(|&i| line.radii[i]).collect());
+    let inner = inner_from(n, at_end);
+    let r = inner_median(line);
     let (lo, hi) = if at_end { (2.0 * r, 5.0 * r) } else { (0.5 * r, 3.5 * r) };
     let from = if at_end { line.points[n - 1] } else { line.points[0] };
     let mut window: Vec<DVec3> = Vec::new();
@@ -135,12 +135,10 @@ fn trimmed(
     on_side: impl Fn(DVec3) -> bool,
 ) -> usize {
     let n = line.points.len();
-    let inner = &line.radii[1..(n - 1).max(1)];
-    let median_r = median(inner.to_vec());
+    let median_r = inner_median(line);
     let near = median_r.max(reach);
-    let order: Vec<usize> = if at_end { (1..n - 1).rev().collect() } else { (1..n - 1).collect() };
     let mut dropped = 1;
-    for i in order {
+    for i in inner_from(n, at_end) {
         let p = line.points[i];
         if p.distance(j) < near || !on_side(p) || line.radii[i] > WIDE * median_r {
             dropped += 1;
@@ -171,6 +169,21 @@ fn parent_direction(parent: &RawLine, j: DVec3) -> DVec3 {
 
 fn outer(a: DVec3, b: DVec3) -> DMat3 {
     DMat3::from_cols(a * b.x, a * b.y, a * b.z)
+}
+
+/// The inner indices of a line of `n` points, from its last (`at_end`) or its first.
+fn inner_from(n: usize, at_end: bool) -> Vec<usize> {
+    if at_end {
+        (1..n - 1).rev().collect()
+    } else {
+        (1..n - 1).collect()
+    }
+}
+
+/// Median radius of a line's inner points (its ends are a loop, a ring or a junction).
+fn inner_median(line: &RawLine) -> f64 {
+    let n = line.radii.len();
+    median(line.radii[1..(n - 1).max(1)].to_vec())
 }
 
 fn median(mut v: Vec<f64>) -> f64 {

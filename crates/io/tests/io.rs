@@ -13,30 +13,10 @@ use lumen_mesh::Mesh;
 use proptest::prelude::*;
 
 mod common;
-use common::largest_allocation;
+use common::{largest_allocation, tube};
 
 // ---------------------------------------------------------------------------------------
 // Test meshes, built in code.
-
-/// An open tube: `around` vertices per ring, `rings` rings.
-fn tube(around: u32, rings: u32) -> Mesh {
-    let mut positions = Vec::new();
-    for r in 0..rings {
-        for a in 0..around {
-            let t = a as f32 / around as f32 * std::f32::consts::TAU;
-            positions.push([t.cos(), t.sin(), r as f32 * 0.5 - 1.0]);
-        }
-    }
-    let mut triangles = Vec::new();
-    for r in 0..rings - 1 {
-        for a in 0..around {
-            let (i, j) = (r * around + a, r * around + (a + 1) % around);
-            triangles.push([i, j, j + around]);
-            triangles.push([i, j + around, i + around]);
-        }
-    }
-    Mesh::new(positions, triangles).unwrap()
-}
 
 fn encode(mesh: &Mesh, encoding: MeshEncoding) -> Vec<u8> {
     let mut out = Vec::new();

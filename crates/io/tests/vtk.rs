@@ -18,22 +18,11 @@ use common::largest_allocation;
 // The mesh: an open tube written by lumen as PLY and read back.
 
 fn tube(around: u32, rings: u32) -> Mesh {
-    let mut positions = Vec::new();
-    for r in 0..rings {
-        for a in 0..around {
-            let t = a as f32 / around as f32 * std::f32::consts::TAU;
-            positions.push([t.cos() * 1.7, t.sin() * 0.3 + 0.1, r as f32 * 0.37 - 1.0]);
-        }
+    // Flattened and shifted, so a swapped axis or a lost offset shows.
+    let mut mesh = common::tube(around, rings);
+    for p in &mut mesh.positions {
+        *p = [p[0] * 1.7, p[1] * 0.3 + 0.1, p[2] * 0.74 - 0.26];
     }
-    let mut triangles = Vec::new();
-    for r in 0..rings - 1 {
-        for a in 0..around {
-            let (i, j) = (r * around + a, r * around + (a + 1) % around);
-            triangles.push([i, j, j + around]);
-            triangles.push([i, j + around, i + around]);
-        }
-    }
-    let mesh = Mesh::new(positions, triangles).unwrap();
     let mut ply = Vec::new();
     write_mesh_to(&mut ply, MeshEncoding::PlyBinaryLittleEndian, &mesh).unwrap();
     read_mesh_bytes(&ply, Format::Ply).unwrap()
