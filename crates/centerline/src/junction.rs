@@ -19,7 +19,11 @@ pub(crate) fn junction(
 ) -> DVec3 {
     let n = parent.points.len();
     let split = parent.points[n - 1];
-    let r = inner_median(parent);
+    // A parent with no inner points left (two forks in a row) goes by its narrowest child.
+    let r = match inner_median(parent) {
+        0.0 => children.iter().map(|c| inner_median(c)).fold(f64::INFINITY, f64::min),
+        r => r,
+    };
     let seeds = parent.walls.last().map_or(&[][..], Vec::as_slice);
     let inside = |j: &DVec3| wall_distance(mesh, topology, *j, seeds.iter().copied()) >= 0.5 * r;
     let axes = junction_point(parent, children).filter(|j| j.distance(split) < 3.0 * r);
@@ -94,7 +98,9 @@ fn axis(line: &RawLine, at_end: bool) -> Option<(DVec3, DVec3)> {
 /// than its own radius or than the split was (the front's last piece before it), or while
 /// their sections are much wider than the branch's median (sections across the fork, which
 /// span several branches); the parent also its points at or beyond `j` along its axis, each
-/// child those behind it. The junction takes the radius and section area of the nearest point
+/// child those behind it near the fork (within the split's reach and a radius of `j`: farther
+/// back, a child that turns round, as a bowel does past a side pouch, is still its own tube).
+/// The junction takes the radius and section area of the nearest point
 /// kept and the wall-search seeds of the parent's last section.
 pub(crate) fn join(parent: &mut RawLine, children: &mut [&mut RawLine], j: DVec3) {
     let n = parent.points.len();
@@ -126,7 +132,7 @@ pub(crate) fn join(parent: &mut RawLine, children: &mut [&mut RawLine], j: DVec3
 
 /// How many of a branch's points to keep, counted from its far end: its junction end
 /// (`at_end`: the last point, else the first) goes, and so does each point from there on
-/// while it is near `j`, on the wrong side of it or across the fork.
+/// while it is near `j`, on the wrong side of it (a child: near the fork) or across the fork.
 fn trimmed(
     line: &RawLine,
     j: DVec3,
@@ -140,7 +146,9 @@ fn trimmed(
     let mut dropped = 1;
     for i in inner_from(n, at_end) {
         let p = line.points[i];
-        if p.distance(j) < near || !on_side(p) || line.radii[i] > WIDE * median_r {
+        let d = p.distance(j);
+        let behind = !on_side(p) && (at_end || d < reach + median_r);
+        if d < near || behind || line.radii[i] > WIDE * median_r {
             dropped += 1;
         } else {
             break;

@@ -153,9 +153,10 @@ pub(crate) fn refine(
                     (centroid, area) = wall;
                 }
                 let equivalent = (area / std::f64::consts::PI).sqrt();
-                // A cut far from its ring, much longer than it (the plane ran along the
-                // wall) or much smaller (it caught a pocket of the wall, not the lumen).
-                let plausible = centroid.distance(p) < 2.0 * ring_r
+                // A cut far from its ring (the passes can walk a cut away along a dilated,
+                // bent stretch), much longer than it (the plane ran along the wall) or much
+                // smaller (it caught a pocket of the wall, not the lumen).
+                let plausible = centroid.distance(rings[k].0) < 1.5 * ring_r
                     && perimeter < 4.0 * std::f64::consts::TAU * ring_r
                     && equivalent > 0.3 * ring_r
                     && equivalent < 3.0 * ring_r;
