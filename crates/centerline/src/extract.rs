@@ -189,7 +189,13 @@ fn branch_tree(
                     let cl = centroid_centerline(mesh, &b.sections, Method::Paper);
                     let points = cl.points.iter().map(|&p| DVec3::from(p)).collect();
                     let walls = vec![Vec::new(); cl.len()];
-                    RawLine { walls, points, radii: cl.radii, areas: cl.section_areas }
+                    RawLine {
+                        walls,
+                        points,
+                        radii: cl.radii,
+                        areas: cl.section_areas,
+                        crescents: Vec::new(),
+                    }
                 }
                 Method::Planar => {
                     let start = match b.parent {

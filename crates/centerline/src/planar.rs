@@ -5,7 +5,10 @@ use lumen_mesh::{Mesh, Topology, VertexId};
 use rayon::prelude::*;
 
 use crate::inscribed::wall_distance;
-use crate::plane_cut::{cut_polygon_edges, polygon_centroid, polygon_section, radii_about, Plane};
+use crate::plane_cut::{
+    cut_polygon_edges, polygon_centroid, polygon_contains, polygon_pole, polygon_section,
+    radii_about, Plane,
+};
 use crate::smooth::smooth;
 use crate::wall::wall_section;
 use crate::{Centerline, EndSections, Method, Sections};
@@ -75,6 +78,9 @@ pub(crate) struct RawLine {
     pub radii: Vec<f64>,
     pub areas: Vec<f64>,
     pub walls: Vec<Vec<VertexId>>,
+    /// The (centroid, pole) of each cut whose centroid lies outside its section: `finish`
+    /// puts the pole in its place. (The junctions' axes are fitted to the centroids.)
+    pub crescents: Vec<(DVec3, DVec3)>,
 }
 
 /// The planar cuts along `sections` (whose first and last are `start` and `end`).
@@ -115,6 +121,7 @@ pub(crate) fn refine(
     // The vertex of each station's last cut nearest its centroid: where the search for its
     // wall distance starts.
     let mut wall_vertices: Vec<Option<VertexId>> = vec![None; stations.len()];
+    let mut crescents = Vec::new();
     for pass in 0..PASSES {
         let last = pass + 1 == PASSES;
         let kept: Vec<usize> = (0..points.len()).filter(|&i| points[i].is_some()).collect();
@@ -170,15 +177,25 @@ pub(crate) fn refine(
                         let d = |v: u32| pos(VertexId(v)).distance_squared(centroid);
                         d(a).total_cmp(&d(b))
                     });
-                    Some(Cut { centroid, radius: mean, area, wall: nearest.map(VertexId) })
+                    // A bent, flattened lumen's section is a crescent, and its area centroid
+                    // can lie outside it: the output point is then the section's pole.
+                    let pole = match polygon_contains(&polygon, t, centroid) {
+                        true => None,
+                        false => Some(polygon_pole(&polygon, t)?),
+                    };
+                    let wall = nearest.map(VertexId);
+                    Some(Cut { centroid, radius: mean, area, wall, pole })
                 } else {
-                    Some(Cut { centroid, radius: equivalent, area, wall: None })
+                    Some(Cut { centroid, radius: equivalent, area, wall: None, pole: None })
                 }
             })
             .collect();
         for (&i, cut) in kept.iter().zip(cuts) {
             match cut {
                 Some(cut) => {
+                    if let Some(pole) = cut.pole {
+                        crescents.push((cut.centroid, pole));
+                    }
                     points[i] = Some(cut.centroid);
                     radii[i] = cut.radius;
                     areas[i] = cut.area;
@@ -190,6 +207,7 @@ pub(crate) fn refine(
     }
 
     let mut raw = RawLine {
+        crescents,
         points: vec![inlet.0],
         radii: vec![inlet.1],
         areas: vec![inlet.2],
@@ -215,7 +233,13 @@ pub(crate) fn finish(mesh: &Mesh, topology: &Topology, raw: RawLine) -> Centerli
     // The points themselves smoothed over two radii either way: on folds and on coarse
     // meshes the cuts' errors alternate from station to station and average out, and on a
     // fold's flank a cut shifts with any tilt, so the flanks count for less.
-    let out_points = smooth(&raw.points, &raw.radii, POINT_SMOOTHING, true);
+    let mut points = raw.points;
+    for (centroid, pole) in raw.crescents {
+        if let Some(p) = points.iter_mut().find(|p| **p == centroid) {
+            *p = pole;
+        }
+    }
+    let out_points = smooth(&points, &raw.radii, POINT_SMOOTHING, true);
     // On a real tube every point is a radius inside the walls; on a pathological mesh (a
     // spike, an end folded over itself) smoothing could overshoot, and no point may leave
     // the mesh's bounding box.
@@ -234,12 +258,14 @@ pub(crate) fn finish(mesh: &Mesh, topology: &Topology, raw: RawLine) -> Centerli
 }
 
 /// A station's cut: its centroid, mean (or, before the last pass, equivalent) radius, area,
-/// and the vertex its wall distance search starts from (last pass only).
+/// the vertex its wall distance search starts from and, for a crescent, its pole (last pass
+/// only).
 struct Cut {
     centroid: DVec3,
     radius: f64,
     area: f64,
     wall: Option<VertexId>,
+    pole: Option<DVec3>,
 }
 
 /// Inlet point, the kept stations, outlet point.

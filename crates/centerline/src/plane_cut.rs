@@ -187,6 +187,53 @@ pub(crate) fn polygon_centroid(points: &[DVec3], normal: DVec3) -> Option<(DVec3
     inside.then_some((centroid, area.abs(), perimeter))
 }
 
+/// Whether `p` (in the polygon's plane) lies inside the closed planar polygon `points`, by
+/// the crossing count of a ray in the plane. A bent, flattened lumen's section is a crescent,
+/// and its area centroid can lie outside it.
+pub(crate) fn polygon_contains(points: &[DVec3], normal: DVec3, p: DVec3) -> bool {
+    let u = normal.any_orthonormal_vector();
+    let v = normal.cross(u);
+    let flat = |q: DVec3| ((q - p).dot(u), (q - p).dot(v));
+    let mut inside = false;
+    let mut a = flat(points[points.len() - 1]);
+    for &q in points {
+        let b = flat(q);
+        // The edge crosses the ray from p along +u.
+        if (a.1 > 0.0) != (b.1 > 0.0) && a.0 + (b.0 - a.0) * (0.0 - a.1) / (b.1 - a.1) > 0.0 {
+            inside = !inside;
+        }
+        a = b;
+    }
+    inside
+}
+
+/// The point of a grid over the closed planar polygon `points` that is inside it and farthest
+/// from its edges: the centre of about its largest inscribed circle, for a section whose area
+/// centroid lies outside it. `None` for a polygon too thin for the grid.
+pub(crate) fn polygon_pole(points: &[DVec3], normal: DVec3) -> Option<DVec3> {
+    const STEPS: usize = 16;
+    let lo = points.iter().copied().fold(DVec3::INFINITY, DVec3::min);
+    let hi = points.iter().copied().fold(DVec3::NEG_INFINITY, DVec3::max);
+    let (u, v) = (normal.any_orthonormal_vector(), normal.cross(normal.any_orthonormal_vector()));
+    let o = (lo + hi) / 2.0;
+    let half = (hi - lo).length() / 2.0;
+    let mut best: Option<(f64, DVec3)> = None;
+    for i in 0..=STEPS {
+        for j in 0..=STEPS {
+            let (a, b) = (i as f64 / STEPS as f64 * 2.0 - 1.0, j as f64 / STEPS as f64 * 2.0 - 1.0);
+            let p = o + (u * a + v * b) * half;
+            if !polygon_contains(points, normal, p) {
+                continue;
+            }
+            let (clearance, _) = radii_about(points, p);
+            if best.is_none_or(|(c, _)| clearance > c) {
+                best = Some((clearance, p));
+            }
+        }
+    }
+    best.map(|(_, p)| p)
+}
+
 /// Area, area centroid, perimeter, inscribed and mean radius of a closed planar polygon.
 pub(crate) fn polygon_section(points: &[DVec3], normal: DVec3) -> Option<CrossSection> {
     let (centroid, area, perimeter) = polygon_centroid(points, normal)?;
@@ -214,4 +261,37 @@ fn segment_distance_sq(p: DVec3, a: DVec3, b: DVec3) -> f64 {
     let ab = b - a;
     let t = ((p - a).dot(ab) / ab.length_squared().max(f64::MIN_POSITIVE)).clamp(0.0, 1.0);
     p.distance_squared(a + ab * t)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_crescents_centroid_lies_outside_it_and_its_pole_inside() {
+        // A half annulus (radii 0.8 and 1) in a tilted plane: its area centroid is near the
+        // circles' centre, in the hollow.
+        let normal = DVec3::new(1.0, 2.0, 3.0).normalize();
+        let (u, v) =
+            (normal.any_orthonormal_vector(), normal.cross(normal.any_orthonormal_vector()));
+        let at = |r: f64, a: f64| DVec3::splat(5.0) + (u * a.cos() + v * a.sin()) * r;
+        let n = 32;
+        let mut crescent: Vec<DVec3> =
+            (0..=n).map(|i| at(1.0, std::f64::consts::PI * i as f64 / n as f64)).collect();
+        crescent.extend((0..=n).rev().map(|i| at(0.8, std::f64::consts::PI * i as f64 / n as f64)));
+        let (centroid, _, _) = polygon_centroid(&crescent, normal).unwrap();
+        assert!(!polygon_contains(&crescent, normal, centroid));
+        assert!(polygon_contains(&crescent, normal, at(0.9, 1.0)));
+        assert!(!polygon_contains(&crescent, normal, at(1.1, 1.0)));
+        assert!(!polygon_contains(&crescent, normal, at(0.9, -1.0)));
+        // The pole: inside, about mid-thickness (0.1 from either rim, on a grid of 1/16 of
+        // the diagonal).
+        let pole = polygon_pole(&crescent, normal).unwrap();
+        assert!(polygon_contains(&crescent, normal, pole));
+        assert!(radii_about(&crescent, pole).0 > 0.07, "{pole}");
+        let disc: Vec<DVec3> =
+            (0..n).map(|i| at(1.0, std::f64::consts::TAU * i as f64 / n as f64)).collect();
+        let (centroid, _, _) = polygon_centroid(&disc, normal).unwrap();
+        assert!(polygon_contains(&disc, normal, centroid));
+    }
 }
