@@ -70,15 +70,50 @@ impl CenterlineTree {
     }
 
     /// The branches from a root to the leaf farthest from it along the tree, in order: the
-    /// end-to-end path of a tube with side branches.
+    /// end-to-end path of a tube with side branches. (Of a forest, the longest such path.)
     pub fn trunk(&self) -> Vec<usize> {
+        let reach = self.reach();
+        (0..self.len())
+            .max_by(|&x, &y| reach[x].total_cmp(&reach[y]))
+            .map_or_else(Vec::new, |leaf| self.path_to(leaf))
+    }
+
+    /// The branches of [`CenterlineTree::trunk`] joined into one centerline (each junction
+    /// once).
+    pub fn trunk_centerline(&self) -> Option<Centerline> {
+        self.joined(&self.trunk())
+    }
+
+    /// Each tree of the forest reduced to its trunk, one root branch per tree: the
+    /// end-to-end centerline of a tube whose side pouches (or loops touching along a fold)
+    /// split the front.
+    pub fn trunks(&self) -> CenterlineTree {
+        let reach = self.reach();
+        let mut root = vec![0; self.len()];
+        let mut farthest: Vec<Option<usize>> = vec![None; self.len()];
+        for b in 0..self.len() {
+            root[b] = self.parents[b].map_or(b, |p| root[p]);
+            let best = &mut farthest[root[b]];
+            if best.is_none_or(|f| reach[b] > reach[f]) {
+                *best = Some(b);
+            }
+        }
+        let branches =
+            farthest.iter().flatten().filter_map(|&leaf| self.joined(&self.path_to(leaf)));
+        CenterlineTree { cycles_cut: self.cycles_cut, ..Self::roots(branches.collect()) }
+    }
+
+    /// Length along the tree from a root to the end of each branch.
+    fn reach(&self) -> Vec<f64> {
         let mut reach = vec![0.0; self.len()];
         for b in 0..self.len() {
             reach[b] = self.parents[b].map_or(0.0, |p| reach[p]) + self.branches[b].length();
         }
-        let Some(mut b) = (0..self.len()).max_by(|&x, &y| reach[x].total_cmp(&reach[y])) else {
-            return Vec::new();
-        };
+        reach
+    }
+
+    /// The branches from a root down to `leaf`, in order.
+    fn path_to(&self, mut b: usize) -> Vec<usize> {
         let mut path = vec![b];
         while let Some(p) = self.parents[b] {
             path.push(p);
@@ -88,10 +123,8 @@ impl CenterlineTree {
         path
     }
 
-    /// The branches of [`CenterlineTree::trunk`] joined into one centerline (each junction
-    /// once).
-    pub fn trunk_centerline(&self) -> Option<Centerline> {
-        let path = self.trunk();
+    /// The branches of `path` joined into one centerline (each junction once).
+    fn joined(&self, path: &[usize]) -> Option<Centerline> {
         let first = self.branches.get(*path.first()?)?;
         let (mut points, mut radii, mut section_radii) = (Vec::new(), Vec::new(), Vec::new());
         let mut areas = Vec::new();
@@ -112,5 +145,44 @@ impl CenterlineTree {
     /// Points in all branches (a junction counts once per branch it is on).
     pub fn point_count(&self) -> usize {
         self.branches.iter().map(Centerline::len).sum()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Method;
+
+    fn line(points: &[[f64; 3]]) -> Centerline {
+        Centerline::new(points.to_vec(), vec![1.0; points.len()], Method::Planar)
+    }
+
+    #[test]
+    fn trunks_follow_each_tree_to_its_farthest_end() {
+        // A fork at (1, 0, 0) into a short and a long child, and a separate straight tree.
+        let mut forest = CenterlineTree {
+            branches: vec![
+                line(&[[0.0, 0.0, 0.0], [1.0, 0.0, 0.0]]),
+                line(&[[1.0, 0.0, 0.0], [1.0, 2.0, 0.0]]),
+                line(&[[1.0, 0.0, 0.0], [1.0, -2.0, 0.0], [1.0, -5.0, 0.0]]),
+            ],
+            parents: vec![None, Some(0), Some(0)],
+            junctions: vec![Junction { point: [1.0, 0.0, 0.0], parent: 0, children: vec![1, 2] }],
+            cycles_cut: 1,
+        };
+        forest.append(CenterlineTree::single(line(&[[9.0, 0.0, 0.0], [9.0, 0.0, 3.0]])));
+        let trunks = forest.trunks();
+        assert_eq!(trunks.len(), 2);
+        assert_eq!(trunks.parents, vec![None, None]);
+        assert!(trunks.junctions.is_empty());
+        assert_eq!(trunks.cycles_cut, 1);
+        // The junction once: root, then the long child.
+        assert_eq!(
+            trunks.branches[0].points,
+            vec![[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [1.0, -2.0, 0.0], [1.0, -5.0, 0.0]]
+        );
+        assert!((trunks.branches[0].length() - 6.0).abs() < 1e-12);
+        assert_eq!(trunks.branches[1], forest.branches[3]);
+        assert_eq!(forest.trunk(), vec![0, 2]);
     }
 }

@@ -271,3 +271,33 @@ fn batch_goes_on_past_a_failure_and_reports_every_input() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("--out-dir"));
 }
+
+#[test]
+fn trunk_keeps_one_branch_from_the_inlet_to_the_farthest_end() {
+    let mesh = scratch("trunk_tree.ply");
+    let out = lumen(&["synth", "tree", "--triangles", "20000", "-o", mesh.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let rows = |extra: &[&str]| -> Vec<Vec<f64>> {
+        let csv = scratch("trunk.csv");
+        let mut args = vec!["extract", mesh.to_str().unwrap(), "-o", csv.to_str().unwrap()];
+        args.extend_from_slice(extra);
+        let out = lumen(&args);
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        let text = std::fs::read_to_string(&csv).unwrap();
+        text.lines().skip(1).map(|l| l.split(',').map(|v| v.parse().unwrap()).collect()).collect()
+    };
+    let (tree, trunk) = (rows(&[]), rows(&["--trunk"]));
+    assert!(tree.iter().any(|r| r[9] == 6.0), "a three-level tree has 7 branches");
+    assert!(trunk.iter().all(|r| r[9] == 0.0 && r[10] == -1.0));
+    assert!(trunk.windows(2).all(|w| w[1][4] > w[0][4]), "arc length increases");
+    // From the tree's inlet to the end of one of its leaves, through a child and grandchild.
+    assert_eq!(trunk[0][..3], tree[0][..3]);
+    let last = &trunk[trunk.len() - 1];
+    let mut ends: Vec<&Vec<f64>> =
+        tree.windows(2).filter(|w| w[1][9] != w[0][9]).map(|w| &w[0]).collect();
+    ends.push(&tree[tree.len() - 1]);
+    assert!(ends.iter().any(|e| e[..3] == last[..3]), "{last:?}");
+    let lengths =
+        |branch: f64| tree.iter().filter(|r| r[9] == branch).map(|r| r[4]).fold(0.0, f64::max);
+    assert!(last[4] > lengths(0.0) + lengths(1.0), "{} along the trunk", last[4]);
+}

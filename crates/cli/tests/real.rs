@@ -167,7 +167,8 @@ fn polyline_length(points: &[DVec3]) -> f64 {
 }
 
 /// Closed surfaces: the ends are found on the mesh alone, end to end along the authors'
-/// midline; the large intestine's handle is reported and does not stop it.
+/// midline; the large intestine's handle is reported and does not stop it. Side pouches and
+/// touching loops split the front into a tree; `--trunk` gives the tube end to end.
 #[test]
 fn closed_intestines_run_between_the_midlines_ends() {
     for (surface, path, handle) in [
@@ -178,17 +179,27 @@ fn closed_intestines_run_between_the_midlines_ends() {
         let csv =
             std::env::temp_dir().join(format!("lumen-real-{}-{surface}.csv", std::process::id()));
         let out = std::process::Command::new(env!("CARGO_BIN_EXE_lumen"))
-            .args(["extract", mesh_path.to_str().unwrap(), "-o", csv.to_str().unwrap()])
+            .args(["extract", mesh_path.to_str().unwrap(), "--trunk", "-o", csv.to_str().unwrap()])
             .output()
             .unwrap();
         assert!(out.status.success(), "{surface}: {}", String::from_utf8_lossy(&out.stderr));
         let warned = String::from_utf8_lossy(&out.stderr).contains("1 handle(s)");
         assert_eq!(warned, handle, "{surface}: {}", String::from_utf8_lossy(&out.stderr));
-        // Side pouches make a tree; the trunk is the tube end to end.
+        let text = std::fs::read_to_string(&csv).unwrap();
+        let rows: Vec<Vec<f64>> = text
+            .lines()
+            .skip(1)
+            .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+            .collect();
+        assert!(rows.iter().all(|r| r[9] == 0.0), "{surface}: one centerline");
+        let points: Vec<DVec3> = rows.iter().map(|r| DVec3::new(r[0], r[1], r[2])).collect();
         let mesh = lumen_io::read_mesh(&mesh_path).unwrap();
-        let tree = extract_tree(&mesh, &Options::default()).unwrap();
-        let trunk = tree.trunk_centerline().unwrap();
-        let points: Vec<DVec3> = trunk.points.iter().map(|&p| DVec3::from(p)).collect();
+        let inside = Inside::new(&mesh);
+        // The ends are the surface's own far vertices.
+        let inner = &points[1..points.len() - 1];
+        let outside: Vec<usize> =
+            (0..inner.len()).filter(|&i| !inside.contains(inner[i])).collect();
+        assert!(outside.is_empty(), "{surface}: points {outside:?} outside");
         // Its two ends at the midline's two ends (within 2 cm), its length within 15%.
         let (a, b) = (reference[0], *reference.last().unwrap());
         let (p, q) = (points[0], *points.last().unwrap());
@@ -196,7 +207,33 @@ fn closed_intestines_run_between_the_midlines_ends() {
         assert!(ends < 20.0, "{surface}: ends {ends} mm from the midline's");
         let ratio = polyline_length(&points) / polyline_length(&reference);
         assert!((0.85..1.15).contains(&ratio), "{surface}: length ratio {ratio}");
+        // Measured 93.6% (small) and 93.8% (large): kept from slipping back.
+        let radii: Vec<f64> = rows.iter().map(|r| r[5]).collect();
+        let covered = coverage(&reference, &points, &radii);
+        assert!(covered > 0.93, "{surface}: {covered} of the midline within half a radius");
     }
+}
+
+/// The fraction of `reference`'s length within half the local section radius of `line`
+/// (the radius interpolated along the nearest segment).
+fn coverage(reference: &[DVec3], line: &[DVec3], radii: &[f64]) -> f64 {
+    let (mut near, mut total) = (0.0, 0.0);
+    for w in reference.windows(2) {
+        let (p, weight) = ((w[0] + w[1]) / 2.0, w[0].distance(w[1]));
+        let (d, r) = (0..line.len() - 1)
+            .map(|i| {
+                let (a, b) = (line[i], line[i + 1]);
+                let t = ((p - a).dot(b - a) / (b - a).length_squared().max(1e-300)).clamp(0.0, 1.0);
+                (p.distance(a.lerp(b, t)), radii[i] + (radii[i + 1] - radii[i]) * t)
+            })
+            .min_by(|x, y| x.0.total_cmp(&y.0))
+            .unwrap();
+        total += weight;
+        if d <= 0.5 * r {
+            near += weight;
+        }
+    }
+    near / total
 }
 
 /// Every point of a tree inside its surface, and one end of a branch at each boundary loop

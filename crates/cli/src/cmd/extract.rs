@@ -21,6 +21,7 @@ use crate::progress::Progress;
                         lumen extract colon.ply -o colon.csv --step 1.0\n  \
                         lumen extract scan.stl -o scan.csv --repair --weld-tolerance 1e-4\n  \
                         lumen extract intestine.ply -o path.csv --inlet 12.5,-40,80\n  \
+                        lumen extract small_intestine.ply -o path.csv --trunk\n  \
                         lumen extract aorta.vtp -o aorta_cl.vtp\n  \
                         lumen extract scans/ --out-dir centerlines/ --format vtp --json")]
 pub struct Args {
@@ -72,6 +73,11 @@ pub struct Args {
     /// of the largest one's triangles gets its own centerline, largest first).
     #[arg(long)]
     largest: bool,
+    /// Of a branching result, keep only the trunk: the path from the inlet to the farthest
+    /// branch end, as one branch (one per piece). For a tube that is not meant to branch but
+    /// whose side pouches or touching loops split the front, such as a closed bowel.
+    #[arg(long)]
+    trunk: bool,
     /// Print nothing on success.
     #[arg(short, long)]
     pub(crate) quiet: bool,
@@ -222,6 +228,9 @@ pub fn extract_file(args: &Args, mesh_path: &Path, output: &Path) -> Result<Repo
             Err(e) => return Err(anyhow::Error::from(e).context(context())),
         }
     };
+    if args.trunk {
+        tree = tree.trunks();
+    }
     if let Some(step) = args.step {
         for cl in &mut tree.branches {
             *cl = cl.resampled(step)?;
