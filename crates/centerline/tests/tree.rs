@@ -82,15 +82,16 @@ fn binary_trees_have_seven_branches_and_three_junctions() {
 }
 
 /// Closed: rooted at a cap tip, so the branches run the other way up some of the truth's;
-/// the same shape, and the core as centred.
+/// the same shape, junctions as near, the core nearly as centred as open.
 #[test]
 fn closed_trees_keep_their_shape() {
     let y = YParams { triangles: 50_000, seed: 2, closed: true, ..YParams::default() };
     let t = TreeParams { triangles: 50_000, seed: 2, closed: true, ..TreeParams::default() };
     for tube in [y_bifurcation(&y).unwrap(), binary_tree(&t).unwrap()] {
         let tree = extract_tree(&tube.mesh, &Options::default()).unwrap();
-        check_shape(&tube, &tree, 1.0);
-        let (mean, p95, _) = branch_errors(&tube, &tree, true);
-        assert!(mean <= 0.75 && p95 <= 1.5, "{mean} {p95}");
+        check_shape(&tube, &tree, 0.5);
+        let (mean, p95, max) = branch_errors(&tube, &tree, true);
+        // (Measured: Y 0.018 / 0.094 / 0.17, tree 0.043 / 0.23 / 0.38% r.)
+        assert!(mean <= 0.1 && p95 <= 0.25 && max <= 0.5, "{mean} {p95} {max}");
     }
 }
