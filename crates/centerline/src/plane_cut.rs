@@ -199,7 +199,7 @@ pub(crate) fn polygon_contains(points: &[DVec3], normal: DVec3, p: DVec3) -> boo
     for &q in points {
         let b = flat(q);
         // The edge crosses the ray from p along +u.
-        if (a.1 > 0.0) != (b.1 > 0.0) && a.0 + (b.0 - a.0) * (0.0 - a.1) / (b.1 - a.1) > 0.0 {
+        if (a.1 > 0.0) != (b.1 > 0.0) && a.0 - (b.0 - a.0) * a.1 / (b.1 - a.1) > 0.0 {
             inside = !inside;
         }
         a = b;
@@ -209,12 +209,14 @@ pub(crate) fn polygon_contains(points: &[DVec3], normal: DVec3, p: DVec3) -> boo
 
 /// The point of a grid over the closed planar polygon `points` that is inside it and farthest
 /// from its edges: the centre of about its largest inscribed circle, for a section whose area
-/// centroid lies outside it. `None` for a polygon too thin for the grid.
+/// centroid lies outside it. `None` for a polygon too thin for the grid (the cut is then
+/// dropped).
 pub(crate) fn polygon_pole(points: &[DVec3], normal: DVec3) -> Option<DVec3> {
     const STEPS: usize = 16;
     let lo = points.iter().copied().fold(DVec3::INFINITY, DVec3::min);
     let hi = points.iter().copied().fold(DVec3::NEG_INFINITY, DVec3::max);
-    let (u, v) = (normal.any_orthonormal_vector(), normal.cross(normal.any_orthonormal_vector()));
+    let u = normal.any_orthonormal_vector();
+    let v = normal.cross(u);
     let o = (lo + hi) / 2.0;
     let half = (hi - lo).length() / 2.0;
     let mut best: Option<(f64, DVec3)> = None;
@@ -272,8 +274,8 @@ mod tests {
         // A half annulus (radii 0.8 and 1) in a tilted plane: its area centroid is near the
         // circles' centre, in the hollow.
         let normal = DVec3::new(1.0, 2.0, 3.0).normalize();
-        let (u, v) =
-            (normal.any_orthonormal_vector(), normal.cross(normal.any_orthonormal_vector()));
+        let u = normal.any_orthonormal_vector();
+        let v = normal.cross(u);
         let at = |r: f64, a: f64| DVec3::splat(5.0) + (u * a.cos() + v * a.sin()) * r;
         let n = 32;
         let mut crescent: Vec<DVec3> =
