@@ -207,27 +207,21 @@ fn closed_intestines_run_between_the_midlines_ends() {
         assert!(ends < 20.0, "{surface}: ends {ends} mm from the midline's");
         let ratio = polyline_length(&points) / polyline_length(&reference);
         assert!((0.85..1.15).contains(&ratio), "{surface}: length ratio {ratio}");
-        // Measured 93.6% (small) and 93.8% (large): kept from slipping back.
-        let radii: Vec<f64> = rows.iter().map(|r| r[5]).collect();
-        let covered = coverage(&reference, &points, &radii);
+        // Measured 93.3% (small) and 93.6% (large) by this count: kept from slipping back.
+        let line: Vec<(DVec3, f64)> = points.iter().zip(&rows).map(|(&p, r)| (p, r[5])).collect();
+        let covered = coverage(&reference, &line);
         assert!(covered > 0.93, "{surface}: {covered} of the midline within half a radius");
     }
 }
 
 /// The fraction of `reference`'s length within half the local section radius of `line`
 /// (the radius interpolated along the nearest segment).
-fn coverage(reference: &[DVec3], line: &[DVec3], radii: &[f64]) -> f64 {
+fn coverage(reference: &[DVec3], line: &[(DVec3, f64)]) -> f64 {
+    let lines = [line.to_vec()];
     let (mut near, mut total) = (0.0, 0.0);
     for w in reference.windows(2) {
         let (p, weight) = ((w[0] + w[1]) / 2.0, w[0].distance(w[1]));
-        let (d, r) = (0..line.len() - 1)
-            .map(|i| {
-                let (a, b) = (line[i], line[i + 1]);
-                let t = ((p - a).dot(b - a) / (b - a).length_squared().max(1e-300)).clamp(0.0, 1.0);
-                (p.distance(a.lerp(b, t)), radii[i] + (radii[i + 1] - radii[i]) * t)
-            })
-            .min_by(|x, y| x.0.total_cmp(&y.0))
-            .unwrap();
+        let (d, r, _) = nearest_on(&lines, p);
         total += weight;
         if d <= 0.5 * r {
             near += weight;
