@@ -5,12 +5,14 @@ use lumen_mesh::{Components, Csr, Mesh, Topology, VertexId};
 use rayon::prelude::*;
 
 use crate::clustering::perimeter;
+use crate::far_ends::{far_ends_avoiding, hops};
 use crate::front_tree::{front_tree, FrontTree};
 use crate::junction::{join, junction};
 use crate::planar::{finish, refine, ring, End, RawLine};
+use crate::sections::sections_avoiding;
 use crate::{
-    centroid_centerline, end_sections, far_ends, planar_centerline, sections, Centerline,
-    CenterlineError, CenterlineTree, EndSections, Junction, Method,
+    centroid_centerline, end_sections, Centerline, CenterlineError, CenterlineTree, EndSections,
+    Junction, Method,
 };
 
 /// How to extract a centerline.
@@ -116,11 +118,97 @@ pub fn extract_tree_with_topology(
         boundary_loops: loops.len(),
         components: Components::build(mesh).count(),
     };
-    let (ends, outlets): (EndSections, Vec<Vec<VertexId>>) = match loops.len() {
+    // The ends and the front on the surface less `blocked`.
+    let run = |ends: EndSections, outlets: Vec<Vec<VertexId>>, blocked: &[bool]| {
+        let sections = sections_avoiding(mesh, topology, &ends, blocked);
+        // The front reaches every vertex on a face exactly when the mesh is one component.
+        let on_faces = (0..mesh.vertex_count() as u32).filter(|&v| {
+            topology.is_used(VertexId(v)) && !blocked.get(v as usize).copied().unwrap_or(false)
+        });
+        if sections.vertex_count() != on_faces.count() {
+            return Err(unsupported());
+        }
+        let outlet_refs: Vec<&[VertexId]> = outlets.iter().map(Vec::as_slice).collect();
+        let front = front_tree(mesh, topology, &sections, &outlet_refs, blocked);
+        if front.unreached_outlets > 0 {
+            return Err(unsupported());
+        }
+        Ok((ends, outlets, sections, front))
+    };
+    let (ends, outlets) = ends_and_outlets(mesh, topology, loops, options, &[])?;
+    let (mut ends, mut outlets, mut sections, mut front) = run(ends, outlets, &[])?;
+    // A handle is cut open at its narrowest piece and the front run again: the tube is then
+    // not cut in two where the front met itself, nor the far ends of a closed surface found
+    // by a short cut through the handle.
+    let mut cycles_cut = front.meetings;
+    let mut blocked = Vec::new();
+    if !front.cuts.is_empty() {
+        let mut cuts = std::mem::take(&mut front.cuts);
+        // The narrowest piece the front finds depends on where it comes from: reaching a
+        // short tunnel from both sides at once, it never has the tunnel's girth as a piece of
+        // its own. So the front from the other end is asked too, and the narrower cuts taken.
+        // (Not with several loops: fronts from several outlets meet at every fork.)
+        if loops.len() <= 2 {
+            let back = EndSections { inlet: ends.outlet.clone(), outlet: ends.inlet.clone() };
+            let s = sections_avoiding(mesh, topology, &back, &[]);
+            let other = front_tree(mesh, topology, &s, &[&back.outlet], &[]).cuts;
+            let girth = |cuts: &[Vec<VertexId>]| cuts.iter().map(|c| ring(mesh, c).1).sum::<f64>();
+            if other.len() == cuts.len() && girth(&other) < girth(&cuts) {
+                cuts = other;
+            }
+        }
+        blocked = vec![false; mesh.vertex_count()];
+        cuts.iter().flatten().for_each(|v| blocked[v.idx()] = true);
+        if loops.len() < 2 {
+            // The ends move only if the cut makes the surface markedly longer between them:
+            // else a wide end (a rectum) could trade its tip for a point on its side.
+            let (new, new_outlets) = ends_and_outlets(mesh, topology, loops, options, &blocked)?;
+            let length = |e: &EndSections| hops(topology, &e.inlet, &e.outlet, &blocked);
+            if length(&new).unwrap_or(0) as f64 > MOVE_ENDS * length(&ends).unwrap_or(0) as f64 {
+                (ends, outlets) = (new, new_outlets);
+            }
+        }
+        (ends, outlets, sections, front) = run(ends, outlets, &blocked)?;
+        cycles_cut = cuts.len() + front.meetings;
+    }
+    let outlet_refs: Vec<&[VertexId]> = outlets.iter().map(Vec::as_slice).collect();
+    if front.len() == 1 && loops.len() <= 2 {
+        let cl = match options.method {
+            Method::Paper => centroid_centerline(mesh, &sections, Method::Paper),
+            Method::Planar => {
+                let (inlet, outlet) = (End::Loop(&ends.inlet), End::Loop(&ends.outlet));
+                finish(mesh, topology, refine(mesh, topology, &sections, inlet, outlet, &blocked))
+            }
+        };
+        return Ok(CenterlineTree { cycles_cut, ..CenterlineTree::single(cl) });
+    }
+    let tree = branch_tree(mesh, topology, &ends, &outlet_refs, front, options.method, &blocked);
+    Ok(CenterlineTree { cycles_cut, ..tree })
+}
+
+/// How much longer (in hops) a cut handle must make the surface between its new far ends than
+/// between the old ones for the ends to move.
+const MOVE_ENDS: f64 = 1.25;
+
+/// The inlet and outlets of the surface less `blocked` (see [`extract_tree_with_topology`]).
+fn ends_and_outlets(
+    mesh: &Mesh,
+    topology: &Topology,
+    loops: &Csr<VertexId>,
+    options: &Options,
+    blocked: &[bool],
+) -> Result<(EndSections, Vec<Vec<VertexId>>), CenterlineError> {
+    let unsupported = || CenterlineError::UnsupportedTopology {
+        method: options.method.name(),
+        boundary_loops: loops.len(),
+        components: Components::build(mesh).count(),
+    };
+    Ok(match loops.len() {
         0..=2 => {
             let ends = match loops.len() {
                 2 => end_sections(mesh, loops, false),
-                _ => far_ends(mesh, topology, loops, false).ok_or_else(unsupported)?,
+                _ => far_ends_avoiding(mesh, topology, loops, false, blocked)
+                    .ok_or_else(unsupported)?,
             };
             let ends = match options.inlet {
                 Some(choice) => choose(mesh, loops, ends, choice)?,
@@ -148,26 +236,7 @@ pub fn extract_tree_with_topology(
             let ends = EndSections { inlet: loops.group(inlet).to_vec(), outlet: outlets.concat() };
             (ends, outlets)
         }
-    };
-    let sections = sections(mesh, topology, &ends);
-    // The front reaches every vertex on a face exactly when the mesh is one component.
-    let on_faces = (0..mesh.vertex_count() as u32).filter(|&v| topology.is_used(VertexId(v)));
-    if sections.vertex_count() != on_faces.count() {
-        return Err(unsupported());
-    }
-    let outlet_refs: Vec<&[VertexId]> = outlets.iter().map(Vec::as_slice).collect();
-    let front = front_tree(mesh, topology, &sections, &outlet_refs);
-    if front.unreached_outlets > 0 {
-        return Err(unsupported());
-    }
-    if front.len() == 1 && loops.len() <= 2 {
-        let cl = match options.method {
-            Method::Paper => centroid_centerline(mesh, &sections, Method::Paper),
-            Method::Planar => planar_centerline(mesh, topology, &ends, &sections),
-        };
-        return Ok(CenterlineTree { cycles_cut: front.meetings, ..CenterlineTree::single(cl) });
-    }
-    Ok(branch_tree(mesh, topology, &ends, &outlet_refs, front, options.method))
+    })
 }
 
 /// The front's branches refined one by one and joined at their junctions.
@@ -178,6 +247,7 @@ fn branch_tree(
     outlets: &[&[VertexId]],
     front: FrontTree,
     method: Method,
+    blocked: &[bool],
 ) -> CenterlineTree {
     let mut raws: Vec<RawLine> = (0..front.len())
         .into_par_iter()
@@ -206,7 +276,7 @@ fn branch_tree(
                         Some(j) => End::Loop(outlets[j]),
                         None => End::Ring(csr.group(csr.len() - 1)),
                     };
-                    refine(mesh, topology, &b.sections, start, end)
+                    refine(mesh, topology, &b.sections, start, end, blocked)
                 }
             }
         })

@@ -17,17 +17,30 @@ pub fn far_ends(
     loops: &Csr<VertexId>,
     reverse: bool,
 ) -> Option<EndSections> {
+    far_ends_avoiding(mesh, topology, loops, reverse, &[])
+}
+
+/// [`far_ends`] on the surface with the vertices marked in `blocked` taken out (none if it is
+/// empty): a handle cut open, so that hop counts do not take a short cut through it.
+pub(crate) fn far_ends_avoiding(
+    mesh: &Mesh,
+    topology: &Topology,
+    loops: &Csr<VertexId>,
+    reverse: bool,
+    blocked: &[bool],
+) -> Option<EndSections> {
     let (inlet, outlet) = match loops.len() {
         1 => {
             let lp = loops.group(0).to_vec();
-            let (far, hops) = farthest(mesh, topology, &lp)?;
+            let (far, hops) = farthest(mesh, topology, &lp, blocked)?;
             (hops >= MIN_HOPS).then_some((lp, vec![far]))?
         }
         _ => {
-            let any =
-                (0..mesh.vertex_count() as u32).map(VertexId).find(|&v| topology.is_used(v))?;
-            let (a, _) = farthest(mesh, topology, &[any])?;
-            let (b, hops) = farthest(mesh, topology, &[a])?;
+            let any = (0..mesh.vertex_count() as u32).map(VertexId).find(|&v| {
+                topology.is_used(v) && !blocked.get(v.idx()).copied().unwrap_or(false)
+            })?;
+            let (a, _) = farthest(mesh, topology, &[any], blocked)?;
+            let (b, hops) = farthest(mesh, topology, &[a], blocked)?;
             (hops >= MIN_HOPS).then_some((vec![a], vec![b]))?
         }
     };
@@ -42,10 +55,50 @@ pub fn far_ends(
 /// tetrahedron are not).
 const MIN_HOPS: usize = 2;
 
+/// Fewest edges from `from` to any of `to`, stepping on no vertex marked in `blocked`; `None`
+/// if none is reached.
+pub(crate) fn hops(
+    topology: &Topology,
+    from: &[VertexId],
+    to: &[VertexId],
+    blocked: &[bool],
+) -> Option<usize> {
+    let mut seen = blocked.to_vec();
+    let mut goal = vec![false; blocked.len()];
+    to.iter().for_each(|v| goal[v.idx()] = true);
+    let mut layer: Vec<VertexId> = from.iter().copied().filter(|v| !seen[v.idx()]).collect();
+    layer.iter().for_each(|v| seen[v.idx()] = true);
+    for hops in 0.. {
+        if layer.is_empty() {
+            return None;
+        }
+        if layer.iter().any(|v| goal[v.idx()]) {
+            return Some(hops);
+        }
+        let mut next = Vec::new();
+        for &v in &layer {
+            topology.for_each_neighbour(v, |w| {
+                if !std::mem::replace(&mut seen[w.idx()], true) {
+                    next.push(w);
+                }
+            });
+        }
+        layer = next;
+    }
+    unreachable!("a search over finitely many vertices ends")
+}
+
 /// The vertex a breadth-first search from `from` reaches last (the lowest-numbered of the
-/// last layer, so the result does not depend on the order of `from`), and its hop count.
-fn farthest(mesh: &Mesh, topology: &Topology, from: &[VertexId]) -> Option<(VertexId, usize)> {
-    let mut seen = vec![false; mesh.vertex_count()];
+/// last layer, so the result does not depend on the order of `from`), and its hop count,
+/// stepping on no vertex marked in `blocked`.
+fn farthest(
+    mesh: &Mesh,
+    topology: &Topology,
+    from: &[VertexId],
+    blocked: &[bool],
+) -> Option<(VertexId, usize)> {
+    let mut seen =
+        if blocked.is_empty() { vec![false; mesh.vertex_count()] } else { blocked.to_vec() };
     let mut layer: Vec<VertexId> = Vec::new();
     for &v in from {
         if !std::mem::replace(&mut seen[v.idx()], true) {

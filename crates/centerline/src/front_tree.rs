@@ -3,18 +3,9 @@
 use lumen_mesh::{Csr, Mesh, Topology, VertexId};
 use rayon::prelude::*;
 
+use crate::cycles::{find, narrowest_cuts};
 use crate::planar::ring;
 use crate::Sections;
-
-/// A union-find root, halving the path.
-fn find(dsu: &mut [u32], mut i: u32) -> u32 {
-    while dsu[i as usize] != i {
-        let up = dsu[dsu[i as usize] as usize];
-        dsu[i as usize] = up;
-        i = up;
-    }
-    i
-}
 
 /// The sections of one branch of the front, in order from where it starts.
 #[derive(Clone, Debug, PartialEq)]
@@ -28,8 +19,8 @@ pub(crate) struct BranchSections {
     pub outlet: Option<usize>,
 }
 
-/// The front's branches and how often two pieces of it met again (each meeting closes a
-/// cycle round a handle; the later piece's branch ends there).
+/// The front's branches, how often two pieces of it met again (each meeting closes a cycle
+/// round a handle; the later piece's branch ends there) and where to cut those cycles.
 #[derive(Clone, Debug, PartialEq)]
 pub(crate) struct FrontTree {
     /// Every piece of every level.
@@ -41,6 +32,9 @@ pub(crate) struct FrontTree {
     /// The outlet each branch ends at.
     ends: Vec<Option<usize>>,
     pub meetings: usize,
+    /// The vertices of each cycle's narrowest piece ([`narrowest_cuts`]): taking them out of
+    /// the surface cuts its handles open.
+    pub cuts: Vec<Vec<VertexId>>,
     /// Outlets the front never came next to (they are on another component).
     pub unreached_outlets: usize,
 }
@@ -56,9 +50,11 @@ const NONE: u32 = u32::MAX;
 /// children a branch ends and each child starts one. Irregular meshes make short-lived
 /// pieces (a vertex every neighbour of which the front has already reached; a bump of the
 /// wall, a notch beside an oblique outlet): a child subtree that reaches no outlet is pruned
-/// unless it lasts `MIN_LEVELS` levels and the tube's radius there, its vertices left out.
+/// unless it lasts `MIN_LEVELS` levels and the tube's radius there (`CUT_STUB_RADII` radii if
+/// it runs into a handle cut open by the vertices marked in `blocked`), its vertices left out.
 /// A piece touching two of the level before (the front meeting itself round a handle)
-/// continues the first one's branch; the other ends.
+/// continues the first one's branch; the other ends. Each such cycle's narrowest piece is
+/// given in `cuts`, for the caller to cut the handle open there and run the front again.
 ///
 /// O(V + E): one pass over every vertex's edges (union-find within its level, the level
 /// before for the parents), the levels in parallel.
@@ -67,6 +63,7 @@ pub(crate) fn front_tree(
     topology: &Topology,
     sections: &Sections,
     outlets: &[&[VertexId]],
+    blocked: &[bool],
 ) -> FrontTree {
     let n = mesh.vertex_count();
     let held: usize = outlets.iter().map(|o| o.len()).sum();
@@ -183,6 +180,15 @@ pub(crate) fn front_tree(
         }
     }
 
+    let cuts = if second_parent.iter().all(|&s| s == NONE) {
+        Vec::new()
+    } else {
+        let width: Vec<f64> =
+            (0..nodes).into_par_iter().map(|d| ring(mesh, pieces.group(d)).1).collect();
+        let cut = narrowest_cuts(&parent, &second_parent, &width);
+        cut.into_iter().map(|d| pieces.group(d as usize).to_vec()).collect()
+    };
+
     // The outlet each loop ends: the last piece touching it (of those `allowed`).
     let designate = |allowed: &dyn Fn(u32) -> bool| {
         let mut outlet_of = vec![NONE; nodes];
@@ -212,12 +218,28 @@ pub(crate) fn front_tree(
     // Subtree height and whether it reaches an outlet, children before parents.
     let mut height = vec![0u32; nodes];
     let mut reaches = vec![false; nodes];
+    // Whether it runs into a cut handle (a piece beside a `blocked` vertex).
+    let mut at_cut: Vec<bool> = if blocked.is_empty() {
+        vec![false; nodes]
+    } else {
+        (0..nodes)
+            .into_par_iter()
+            .map(|d| {
+                let mut beside = false;
+                for &v in pieces.group(d) {
+                    topology.for_each_neighbour(v, |w| beside |= blocked[w.idx()]);
+                }
+                beside
+            })
+            .collect()
+    };
     for d in (0..nodes).rev() {
         reaches[d] |= outlet_of[d] != NONE;
         let p = parent[d];
         if p != NONE {
             height[p as usize] = height[p as usize].max(height[d] + 1);
             reaches[p as usize] |= reaches[d];
+            at_cut[p as usize] |= at_cut[d];
         }
     }
     // The tube's radius at a piece: its ring's and its ancestors' mean radii averaged over
@@ -251,7 +273,8 @@ pub(crate) fn front_tree(
         } else if children[p as usize] == 1 || (reaches[d] && height[d] + 1 >= MIN_OUTLET_LEVELS) {
             true
         } else {
-            height[d] + 1 >= MIN_LEVELS && (height[d] + 1) as f64 * hop() >= tube_radius(p)
+            let long = if at_cut[d] { CUT_STUB_RADII } else { 1.0 } * tube_radius(p);
+            height[d] + 1 >= MIN_LEVELS && (height[d] + 1) as f64 * hop() >= long
         };
         if keep[d] && p != NONE {
             kept_children[p as usize] += 1;
@@ -295,6 +318,7 @@ pub(crate) fn front_tree(
         parents: branch_parent,
         ends,
         meetings,
+        cuts,
         unreached_outlets,
     }
 }
@@ -341,6 +365,11 @@ fn mean_edge_length(mesh: &Mesh, topology: &Topology, pieces: &Csr<VertexId>) ->
         sum / count as f64
     }
 }
+
+/// Tube radii a child that reaches no outlet but runs into a cut handle must last to be kept:
+/// half a tunnel between walls that touched is a stub the cut made, a vessel round a loop is
+/// far longer.
+const CUT_STUB_RADII: f64 = 2.0;
 
 /// Levels over which the tube's radius at a fork is averaged.
 const TUBE_LEVELS: usize = 16;
@@ -408,7 +437,7 @@ mod tests {
             let held: Vec<VertexId> = outlets.concat();
             let ends = EndSections { inlet, outlet: held };
             let s = sections(&mesh, &topology, &ends);
-            let tree = front_tree(&mesh, &topology, &s, &outlets);
+            let tree = front_tree(&mesh, &topology, &s, &outlets, &[]);
             let levels: Vec<&[VertexId]> = s.iter().take(s.len() - 1).collect();
             let expected = slow_pieces(&topology, &levels);
             let mut got = vec![BTreeSet::new(); levels.len()];

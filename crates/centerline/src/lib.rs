@@ -62,6 +62,7 @@
 mod centerline;
 mod centroids;
 mod clustering;
+mod cycles;
 mod error;
 mod external;
 mod extract;

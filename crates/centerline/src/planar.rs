@@ -38,8 +38,8 @@ pub fn planar_centerline(
     ends: &EndSections,
     sections: &Sections,
 ) -> Centerline {
-    let raw = refine(mesh, topology, sections, End::Loop(&ends.inlet), End::Loop(&ends.outlet));
-    finish(mesh, topology, raw)
+    let (inlet, outlet) = (End::Loop(&ends.inlet), End::Loop(&ends.outlet));
+    finish(mesh, topology, refine(mesh, topology, sections, inlet, outlet, &[]))
 }
 
 /// One end of a run of sections.
@@ -83,13 +83,16 @@ pub(crate) struct RawLine {
     pub crescents: Vec<(DVec3, DVec3)>,
 }
 
-/// The planar cuts along `sections` (whose first and last are `start` and `end`).
+/// The planar cuts along `sections` (whose first and last are `start` and `end`) on the
+/// surface less the vertices marked in `blocked` (none if it is empty): a cut crossing an
+/// edge of theirs is dropped, as it runs through a handle cut open there.
 pub(crate) fn refine(
     mesh: &Mesh,
     topology: &Topology,
     sections: &Sections,
     start: End<'_>,
     end: End<'_>,
+    blocked: &[bool],
 ) -> RawLine {
     let pos = |v: VertexId| DVec3::from(mesh.position(v).map(f64::from));
     let rings: Vec<(DVec3, f64)> = (0..sections.len())
@@ -151,6 +154,9 @@ pub(crate) fn refine(
                 let mut edges = Vec::new();
                 let mut polygon =
                     cut_polygon_edges(mesh, topology, &plane, seed, max_faces, Some(&mut edges))?;
+                if !blocked.is_empty() && edges.iter().flatten().any(|&v| blocked[v as usize]) {
+                    return None;
+                }
                 let (mut centroid, mut area, perimeter) = polygon_centroid(&polygon, t)?;
                 // The chords cut inside the wall, unevenly around the section. The wall
                 // section is taken about the cut's origin, the last pass's point: the passes

@@ -55,8 +55,19 @@ impl Sections {
 /// alone, every vertex of the component lands in exactly one section, and the whole front
 /// costs O(V + E): it is one BFS queue cut into levels.
 pub fn sections(mesh: &Mesh, topology: &Topology, ends: &EndSections) -> Sections {
+    sections_avoiding(mesh, topology, ends, &[])
+}
+
+/// [`sections`] on the surface with the vertices marked in `blocked` taken out (none if it is
+/// empty): a handle cut open.
+pub(crate) fn sections_avoiding(
+    mesh: &Mesh,
+    topology: &Topology,
+    ends: &EndSections,
+    blocked: &[bool],
+) -> Sections {
     let n = mesh.vertex_count();
-    let mut visited = vec![false; n];
+    let mut visited = if blocked.is_empty() { vec![false; n] } else { blocked.to_vec() };
     // The queue itself is the flat section buffer: level k is queue[offsets[k]..offsets[k+1]].
     // Every vertex enters it at most once, so n slots (plus one scratch slot) are enough. A
     // loop through a bowtie vertex lists it twice, and the two ends may share one: each end

@@ -301,3 +301,27 @@ fn trunk_keeps_one_branch_from_the_inlet_to_the_farthest_end() {
         |branch: f64| tree.iter().filter(|r| r[9] == branch).map(|r| r[4]).fold(0.0, f64::max);
     assert!(last[4] > lengths(0.0) + lengths(1.0), "{} along the trunk", last[4]);
 }
+
+#[test]
+fn a_handle_is_reported_and_cut_open() {
+    let mesh = scratch("hairpin.ply");
+    let out = lumen(&[
+        "synth",
+        "hairpin",
+        "--closed",
+        "--triangles",
+        "20000",
+        "-o",
+        mesh.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let json = scratch("hairpin.json");
+    let out = lumen(&["extract", mesh.to_str().unwrap(), "-o", json.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(stderr.contains("1 handle(s)") && stderr.contains("1 cycle(s)"), "{stderr}");
+    let doc: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    assert_eq!(doc["summary"]["cycles_cut"], 1);
+    assert_eq!(doc["summary"]["branch_count"], 1);
+}

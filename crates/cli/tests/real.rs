@@ -167,13 +167,15 @@ fn polyline_length(points: &[DVec3]) -> f64 {
 }
 
 /// Closed surfaces: the ends are found on the mesh alone, end to end along the authors'
-/// midline; the large intestine's handle is reported and does not stop it. Side pouches and
-/// touching loops split the front into a tree; `--trunk` gives the tube end to end.
+/// midline; the large intestine's handle is reported and cut open. Side pouches and touching
+/// loops split the front into a tree; `--trunk` gives the tube end to end.
 #[test]
 fn closed_intestines_run_between_the_midlines_ends() {
-    for (surface, path, handle) in [
-        ("gca00090_small_intestine_20k.ply", "gca00090_small_intestine_path.jsn", false),
-        ("gca00090_large_intestine_20k.ply", "gca00090_large_intestine_path.jsn", true),
+    // The least coverage of the midline: measured 93.3% (small) and 98.2% (large) by this
+    // count, kept from slipping back.
+    for (surface, path, handle, least) in [
+        ("gca00090_small_intestine_20k.ply", "gca00090_small_intestine_path.jsn", false, 0.93),
+        ("gca00090_large_intestine_20k.ply", "gca00090_large_intestine_path.jsn", true, 0.97),
     ] {
         let (Some(mesh_path), Some(reference)) = (real(surface), midline(path)) else { return };
         let csv =
@@ -183,8 +185,9 @@ fn closed_intestines_run_between_the_midlines_ends() {
             .output()
             .unwrap();
         assert!(out.status.success(), "{surface}: {}", String::from_utf8_lossy(&out.stderr));
-        let warned = String::from_utf8_lossy(&out.stderr).contains("1 handle(s)");
-        assert_eq!(warned, handle, "{surface}: {}", String::from_utf8_lossy(&out.stderr));
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        let warned = stderr.contains("1 handle(s)") && stderr.contains("1 cycle(s)");
+        assert_eq!(warned, handle, "{surface}: {stderr}");
         let text = std::fs::read_to_string(&csv).unwrap();
         let rows: Vec<Vec<f64>> = text
             .lines()
@@ -207,10 +210,9 @@ fn closed_intestines_run_between_the_midlines_ends() {
         assert!(ends < 20.0, "{surface}: ends {ends} mm from the midline's");
         let ratio = polyline_length(&points) / polyline_length(&reference);
         assert!((0.85..1.15).contains(&ratio), "{surface}: length ratio {ratio}");
-        // Measured 93.3% (small) and 93.6% (large) by this count: kept from slipping back.
         let line: Vec<(DVec3, f64)> = points.iter().zip(&rows).map(|(&p, r)| (p, r[5])).collect();
         let covered = coverage(&reference, &line);
-        assert!(covered > 0.93, "{surface}: {covered} of the midline within half a radius");
+        assert!(covered > least, "{surface}: {covered} of the midline within half a radius");
     }
 }
 

@@ -105,6 +105,7 @@ pub fn y_bifurcation(params: &YParams) -> Result<TreeTube, SynthError> {
     mesh_tree(TreePlan {
         axes,
         parents: vec![None, Some(0), Some(0)],
+        bridges: Vec::new(),
         triangles: params.triangles,
         seed: params.seed,
         closed: params.closed,

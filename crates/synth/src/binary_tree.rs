@@ -109,6 +109,7 @@ pub fn binary_tree(params: &TreeParams) -> Result<TreeTube, SynthError> {
     mesh_tree(TreePlan {
         axes,
         parents,
+        bridges: Vec::new(),
         triangles: params.triangles,
         seed: params.seed,
         closed: params.closed,

@@ -24,6 +24,9 @@ pub(crate) struct TreePlan {
     /// Parent of each branch (`None` only for branch 0); parents come before their children
     /// and siblings are consecutive (branches numbered level by level).
     pub parents: Vec<Option<usize>>,
+    /// Tubes whose two capped ends are buried in the branches they join: each adds a handle
+    /// and no centerline.
+    pub bridges: Vec<BranchAxis>,
     pub triangles: usize,
     pub seed: u64,
     /// Round caps at the inlet and the outlets instead of cuts.
@@ -39,6 +42,11 @@ const CLEARANCE: f64 = 0.5;
 impl TreePlan {
     fn children(&self, b: usize) -> impl Iterator<Item = usize> + '_ {
         (0..self.parents.len()).filter(move |&c| self.parents[c] == Some(b))
+    }
+
+    /// The branches, then the bridges.
+    fn tubes(&self) -> impl Iterator<Item = &BranchAxis> {
+        self.axes.iter().chain(&self.bridges)
     }
 
     fn is_leaf(&self, b: usize) -> bool {
@@ -102,11 +110,10 @@ pub(crate) fn mesh_tree(mut plan: TreePlan) -> Result<TreeTube, SynthError> {
             (if open[0] { -ext } else { 0.0 }, axis.length + if open[1] { ext } else { 0.0 });
     }
     let narrowest = clearance(&plan)?;
-    let r_min = plan.axes.iter().map(|a| a.radius).fold(f64::INFINITY, f64::min);
+    let r_min = plan.tubes().map(|a| a.radius).fold(f64::INFINITY, f64::min);
 
     let parts = plan
-        .axes
-        .iter()
+        .tubes()
         .map(|axis| {
             let span = axis.domain.1 - axis.domain.0;
             // Spacing below r / 2, as the closest-point search needs.
@@ -130,7 +137,8 @@ pub(crate) fn mesh_tree(mut plan: TreePlan) -> Result<TreeTube, SynthError> {
         })
         .collect();
     // Siblings (consecutive, as the plan promises) are chamfered together at their crotch.
-    let union = TubeUnion::new(parts, plan.parents.clone());
+    let groups = plan.parents.iter().copied().chain(plan.bridges.iter().map(|_| None)).collect();
+    let union = TubeUnion::new(parts, groups);
 
     let mut ends = Vec::new();
     for (b, axis) in plan.axes.iter().enumerate() {
@@ -188,9 +196,9 @@ pub(crate) fn mesh_tree(mut plan: TreePlan) -> Result<TreeTube, SynthError> {
     Ok(TreeTube { mesh, branches, parents: plan.parents, junctions })
 }
 
-/// Checks that the mesh is the tree's surface: a sphere with one hole per open end (the
-/// extraction keeps one component; a too coarse grid could still lose a thin branch or bridge
-/// a narrow gap).
+/// Checks that the mesh is the tree's surface: a sphere with one hole per open end and one
+/// handle per bridge (the extraction keeps one component; a too coarse grid could still lose a
+/// thin branch or bridge a narrow gap).
 fn check_topology(plan: &TreePlan, mesh: &Mesh) -> Result<(), SynthError> {
     let expected_loops = (0..plan.axes.len())
         .map(|b| plan.open_ends(b).iter().filter(|&&o| o).count())
@@ -199,7 +207,7 @@ fn check_topology(plan: &TreePlan, mesh: &Mesh) -> Result<(), SynthError> {
     let loops = topology.boundary_loops().len();
     let euler =
         mesh.vertex_count() as i64 - topology.edge_count() as i64 + mesh.face_count() as i64;
-    let expected_euler = 2 - expected_loops as i64;
+    let expected_euler = 2 - expected_loops as i64 - 2 * plan.bridges.len() as i64;
     if loops == expected_loops && euler == expected_euler {
         Ok(())
     } else {
@@ -209,6 +217,7 @@ fn check_topology(plan: &TreePlan, mesh: &Mesh) -> Result<(), SynthError> {
 
 /// Checks that the tubes meet only at their junctions and returns the narrowest gap between
 /// walls that must stay open (between tubes that share no junction, and near the free ends).
+/// Bridges are not checked: they join walls on purpose.
 ///
 /// Every pair of branches is measured along the axis of each, at sample points a quarter of
 /// the smallest radius apart (the extensions past the open ends included: they are meshed
@@ -272,16 +281,16 @@ fn clearance(plan: &TreePlan) -> Result<f64, SynthError> {
     Ok(narrowest)
 }
 
-/// Area of the union's surface between the end planes: each branch's capsule (its wall over
+/// Area of the union's surface between the end planes: each tube's capsule (its wall over
 /// `[0, length]`, a hemisphere at each end that is not cut) sampled on a regular grid, each
 /// sample weighted by its area element and kept when no other tube contains it (on walls that
 /// coincide, the lower branch keeps it).
 fn area(plan: &TreePlan) -> f64 {
-    let axes = &plan.axes;
+    let axes: Vec<&BranchAxis> = plan.tubes().collect();
     // Samples about r / 8 apart on the walls.
     const AROUND: usize = 48;
     let mut total = 0.0;
-    for (k, axis) in axes.iter().enumerate() {
+    for (k, &axis) in axes.iter().enumerate() {
         let r = axis.radius;
         let outside = |p: DVec3| {
             axes.iter().enumerate().all(|(j, other)| {
@@ -309,7 +318,8 @@ fn area(plan: &TreePlan) -> f64 {
                 }
             }
         }
-        let open = plan.open_ends(k);
+        // A bridge's ends are capped (and buried).
+        let open = if k < plan.axes.len() { plan.open_ends(k) } else { [false; 2] };
         let (t_end, n_end) = axis.frame(axis.length);
         let caps = [
             (!open[0], axis.start, -axis.tangent, axis.normal),

@@ -21,8 +21,11 @@
 //!   (an inlet and two outlets cut by planes) or closed.
 //! - [`binary_tree`]: three levels (root, 2 children, 4 grandchildren), each level's
 //!   bifurcation plane turned 90 degrees; open (an inlet and four outlets) or closed.
+//! - [`hairpin`]: a tube folded back on itself, a thin tunnel joining its legs (one handle, as
+//!   where two loops of a bowel touch in a segmentation); open or closed, one [`Truth`]
+//!   round the fold.
 //!
-//! [`HelixParams`], [`ColonParams`], [`YParams`] and [`TreeParams`] set the shape and the
+//! [`HelixParams`], [`ColonParams`], [`YParams`], [`TreeParams`] and [`HairpinParams`] set the shape and the
 //! requested triangle count, met within a few percent.
 //! Generation is deterministic for given parameters (the seed included), on every platform.
 //!
@@ -61,6 +64,7 @@ mod colon;
 mod compact;
 mod error;
 mod field;
+mod hairpin;
 mod helix;
 mod implicit;
 mod irregular;
@@ -78,6 +82,7 @@ pub use bifurcation::{y_bifurcation, YParams};
 pub use binary_tree::{binary_tree, TreeParams};
 pub use colon::{closed_colon, colon, ColonParams};
 pub use error::SynthError;
+pub use hairpin::{hairpin, HairpinParams};
 pub use helix::{capped_helix, irregular_helix, structured_helix, Caps, HelixParams};
 pub use metrics::{
     centerline_error, circle_fit_xy, pitch_fit, CircleFit, ErrorStats, Errors, PitchFit,

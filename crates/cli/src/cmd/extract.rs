@@ -236,16 +236,15 @@ pub fn extract_file(args: &Args, mesh_path: &Path, output: &Path) -> Result<Repo
             *cl = cl.resampled(step)?;
         }
     }
-    // A closed colon often has a spurious tunnel where two loops touch; the centerline then
-    // takes one way round it. (Only counted without two open ends: it costs a pass over
-    // the edges.)
-    let handles = (pieces.is_none() && topology.boundary_loops().len() < 2)
-        .then(|| handles(&mesh, &topology))
-        .filter(|&h| h > 0);
+    // A closed colon often has a spurious tunnel where two loops touch; the extraction cuts
+    // it open where it is narrowest.
+    let handles = pieces.is_none().then(|| handles(&mesh, &topology)).filter(|&h| h > 0);
     if let Some(h) = handles {
         notes.push(format!(
             "warning: the surface has {h} handle(s) (genus {h}), such as a tunnel where two \
-             parts touch; the centerline takes one way round each (`lumen check` for more)"
+             parts touch; {} cycle(s) round them cut at the narrowest place (`lumen check` for \
+             more)",
+            tree.cycles_cut
         ));
     }
     progress.stage(format!("writing {}", output.display()));

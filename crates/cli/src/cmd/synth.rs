@@ -1,4 +1,4 @@
-//! `lumen synth helix|colon|y|tree ... -o mesh.ply [--truth truth.csv]`
+//! `lumen synth helix|colon|y|tree|hairpin ... -o mesh.ply [--truth truth.csv]`
 
 use std::path::PathBuf;
 
@@ -6,8 +6,9 @@ use anyhow::{Context, Result};
 use clap::Subcommand;
 use lumen_io::write_mesh;
 use lumen_synth::{
-    binary_tree, capped_helix, closed_colon, colon, irregular_helix, structured_helix,
-    y_bifurcation, Caps, ColonParams, HelixParams, SynthError, TreeParams, TreeTube, Tube, YParams,
+    binary_tree, capped_helix, closed_colon, colon, hairpin, irregular_helix, structured_helix,
+    y_bifurcation, Caps, ColonParams, HairpinParams, HelixParams, SynthError, TreeParams, TreeTube,
+    Tube, YParams,
 };
 
 use crate::progress::Progress;
@@ -54,6 +55,13 @@ enum Shape {
                             lumen synth tree --angle 90 --ratio 0.7 --closed -o tree.ply"
     )]
     Tree(TreeArgs),
+    /// A hairpin: a tube folded back on itself, a thin tunnel joining its two legs (one
+    /// handle, as where two loops of a bowel touch); open (2 boundary loops) or closed.
+    #[command(
+        after_help = "Examples:\n  lumen synth hairpin --closed --triangles 50000 -o hairpin.ply --truth truth.csv\n  \
+                            lumen synth hairpin --tunnel-ratio 0.6 --bend-radius 8 -o hairpin.ply"
+    )]
+    Hairpin(HairpinArgs),
 }
 
 /// Where a synthetic tube goes.
@@ -199,6 +207,33 @@ struct TreeArgs {
     out: OutputArgs,
 }
 
+#[derive(clap::Args)]
+struct HairpinArgs {
+    /// Tube radius.
+    #[arg(long, default_value_t = 5.0)]
+    radius: f64,
+    /// Centerline length of each leg.
+    #[arg(long, default_value_t = 40.0)]
+    leg_length: f64,
+    /// Centerline radius of the half-turn joining the legs, at least 1.5 tube radii.
+    #[arg(long, default_value_t = 10.0)]
+    bend_radius: f64,
+    /// Tunnel radius over tube radius, in [0.2, 0.8].
+    #[arg(long, default_value_t = 0.4)]
+    tunnel_ratio: f64,
+    /// Approximate number of triangles.
+    #[arg(long, default_value_t = 50_000)]
+    triangles: usize,
+    /// Seed of the triangulation's grid rotation and offset.
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// Close both ends with hemispherical caps: a watertight surface of genus 1.
+    #[arg(long)]
+    closed: bool,
+    #[command(flatten)]
+    out: OutputArgs,
+}
+
 pub fn run(args: Args) -> Result<()> {
     match args.shape {
         Shape::Helix(h) => {
@@ -268,6 +303,19 @@ pub fn run(args: Args) -> Result<()> {
             };
             let tree = generating(&t.out, || binary_tree(&params))?;
             write_tree(&tree, &t.out)
+        }
+        Shape::Hairpin(h) => {
+            let params = HairpinParams {
+                radius: h.radius,
+                leg_length: h.leg_length,
+                bend_radius: h.bend_radius,
+                tunnel_ratio: h.tunnel_ratio,
+                triangles: h.triangles,
+                seed: h.seed,
+                closed: h.closed,
+            };
+            let tube = generating(&h.out, || hairpin(&params))?;
+            write(&tube, &h.out)
         }
     }
 }
