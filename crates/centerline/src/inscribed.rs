@@ -26,12 +26,20 @@ pub(crate) fn wall_distance(
     p: DVec3,
     candidates: impl IntoIterator<Item = VertexId>,
 ) -> f64 {
+    nearest_vertex(mesh, topology, p, candidates).map_or(f64::INFINITY, |(_, d)| d)
+}
+
+/// The vertex [`wall_distance`]'s descent ends at, and its distance from `p`; `None` without
+/// candidates.
+pub(crate) fn nearest_vertex(
+    mesh: &Mesh,
+    topology: &Topology,
+    p: DVec3,
+    candidates: impl IntoIterator<Item = VertexId>,
+) -> Option<(VertexId, f64)> {
     let distance = |v: VertexId| DVec3::from(mesh.position(v).map(f64::from)).distance(p);
-    let Some((mut v, mut nearest)) =
-        candidates.into_iter().map(|v| (v, distance(v))).min_by(|a, b| a.1.total_cmp(&b.1))
-    else {
-        return f64::INFINITY;
-    };
+    let (mut v, mut nearest) =
+        candidates.into_iter().map(|v| (v, distance(v))).min_by(|a, b| a.1.total_cmp(&b.1))?;
     for _ in 0..MAX_STEPS {
         let mut next = None;
         topology.for_each_neighbour(v, |w| {
@@ -45,5 +53,5 @@ pub(crate) fn wall_distance(
             None => break,
         }
     }
-    nearest
+    Some((v, nearest))
 }

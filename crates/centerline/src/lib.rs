@@ -59,6 +59,7 @@
 //! ```
 #![deny(missing_docs)]
 
+mod bridge;
 mod centerline;
 mod centroids;
 mod clustering;
