@@ -39,7 +39,7 @@ pub(crate) fn bridge(mesh: &Mesh, topology: &Topology, line: &mut RawLine, at_en
     if clearance >= CLEARANCE * r {
         return;
     }
-    let steps = (length / (0.5 * r)).floor() as usize;
+    let steps = ((length / (0.5 * r)).floor() as usize).min(MAX_CUTS);
     let mut seed = start;
     let mut found: Vec<(DVec3, f64, f64, VertexId)> = Vec::new();
     // From the kept point towards the junction, each cut's seed walked from the last one's.
@@ -85,6 +85,9 @@ const GAP: f64 = 1.0;
 
 /// if its midpoint is nearer the wall than this many radii.
 const CLEARANCE: f64 = 0.5;
+
+/// Most cuts across one chord (a degenerate branch's radius can be tiny).
+const MAX_CUTS: usize = 64;
 
 /// Faces a bridging cut may walk: a loop round a bowel is a few hundred.
 const MAX_FACES: usize = 4096;

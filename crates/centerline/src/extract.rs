@@ -114,11 +114,7 @@ pub fn extract_tree_with_topology(
         return Err(CenterlineError::EmptyMesh);
     }
     let loops = crate::external_vertices(topology);
-    let unsupported = || CenterlineError::UnsupportedTopology {
-        method: options.method.name(),
-        boundary_loops: loops.len(),
-        components: Components::build(mesh).count(),
-    };
+    let unsupported = || unsupported(mesh, loops, options.method);
     // The ends and the front on the surface less `blocked`.
     let run = |ends: EndSections, outlets: Vec<Vec<VertexId>>, blocked: &[bool]| {
         let sections = sections_avoiding(mesh, topology, &ends, blocked);
@@ -164,7 +160,7 @@ pub fn extract_tree_with_topology(
             // The ends move only if the cut makes the surface markedly longer between them:
             // else a wide end (a rectum) could trade its tip for a point on its side.
             let (new, new_outlets) = ends_and_outlets(mesh, topology, loops, options, &blocked)?;
-            let length = |e: &EndSections| hops(topology, &e.inlet, &e.outlet, &blocked);
+            let length = |e: &EndSections| hops(mesh, topology, &e.inlet, &e.outlet, &blocked);
             if length(&new).unwrap_or(0) as f64 > MOVE_ENDS * length(&ends).unwrap_or(0) as f64 {
                 (ends, outlets) = (new, new_outlets);
             }
@@ -187,6 +183,15 @@ pub fn extract_tree_with_topology(
     Ok(CenterlineTree { cycles_cut, ..tree })
 }
 
+/// The error for a surface the method cannot take: how many loops and pieces it has.
+fn unsupported(mesh: &Mesh, loops: &Csr<VertexId>, method: Method) -> CenterlineError {
+    CenterlineError::UnsupportedTopology {
+        method: method.name(),
+        boundary_loops: loops.len(),
+        components: Components::build(mesh).count(),
+    }
+}
+
 /// How much longer (in hops) a cut handle must make the surface between its new far ends than
 /// between the old ones for the ends to move.
 const MOVE_ENDS: f64 = 1.25;
@@ -199,11 +204,7 @@ fn ends_and_outlets(
     options: &Options,
     blocked: &[bool],
 ) -> Result<(EndSections, Vec<Vec<VertexId>>), CenterlineError> {
-    let unsupported = || CenterlineError::UnsupportedTopology {
-        method: options.method.name(),
-        boundary_loops: loops.len(),
-        components: Components::build(mesh).count(),
-    };
+    let unsupported = || unsupported(mesh, loops, options.method);
     Ok(match loops.len() {
         0..=2 => {
             let ends = match loops.len() {

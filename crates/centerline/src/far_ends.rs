@@ -55,16 +55,18 @@ pub(crate) fn far_ends_avoiding(
 /// tetrahedron are not).
 const MIN_HOPS: usize = 2;
 
-/// Fewest edges from `from` to any of `to`, stepping on no vertex marked in `blocked`; `None`
-/// if none is reached.
+/// Fewest edges from `from` to any of `to`, stepping on no vertex marked in `blocked` (none
+/// if it is empty); `None` if none is reached.
 pub(crate) fn hops(
+    mesh: &Mesh,
     topology: &Topology,
     from: &[VertexId],
     to: &[VertexId],
     blocked: &[bool],
 ) -> Option<usize> {
-    let mut seen = blocked.to_vec();
-    let mut goal = vec![false; blocked.len()];
+    let n = mesh.vertex_count();
+    let mut seen = if blocked.is_empty() { vec![false; n] } else { blocked.to_vec() };
+    let mut goal = vec![false; n];
     to.iter().for_each(|v| goal[v.idx()] = true);
     let mut layer: Vec<VertexId> = from.iter().copied().filter(|v| !seen[v.idx()]).collect();
     layer.iter().for_each(|v| seen[v.idx()] = true);

@@ -31,6 +31,7 @@ pub(crate) struct FrontTree {
     pub parents: Vec<Option<usize>>,
     /// The outlet each branch ends at.
     ends: Vec<Option<usize>>,
+    /// Pieces touching two of the level before.
     pub meetings: usize,
     /// The vertices of each cycle's narrowest piece ([`narrowest_cuts`]): taking them out of
     /// the surface cuts its handles open.
