@@ -4,7 +4,6 @@ use glam::DVec3;
 use lumen_mesh::{Components, Csr, Mesh, Topology, VertexId};
 use rayon::prelude::*;
 
-use crate::bridge::bridge;
 use crate::clustering::perimeter;
 use crate::far_ends::{far_ends_avoiding, hops};
 use crate::front_tree::{front_tree, FrontTree};
@@ -296,10 +295,6 @@ fn branch_tree(
         let point = junction(mesh, topology, &raws[p], &refs);
         let mut muts: Vec<&mut RawLine> = taken.iter_mut().collect();
         join(&mut raws[p], &mut muts, point);
-        if method == Method::Planar {
-            bridge(mesh, topology, &mut raws[p], true);
-            muts.iter_mut().for_each(|c| bridge(mesh, topology, c, false));
-        }
         for (&c, raw) in children.iter().zip(taken) {
             raws[c] = raw;
         }

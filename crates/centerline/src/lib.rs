@@ -59,9 +59,9 @@
 //! ```
 #![deny(missing_docs)]
 
-mod bridge;
 mod centerline;
 mod centroids;
+mod chords;
 mod clustering;
 mod cycles;
 mod error;

@@ -4,6 +4,7 @@ use glam::DVec3;
 use lumen_mesh::{Mesh, Topology, VertexId};
 use rayon::prelude::*;
 
+use crate::chords::fill_chords;
 use crate::inscribed::wall_distance;
 use crate::plane_cut::{
     cut_polygon_edges, polygon_centroid, polygon_contains, polygon_pole, polygon_section,
@@ -235,7 +236,8 @@ pub(crate) fn refine(
 }
 
 /// The refined points smoothed, kept in the bounding box, with their inscribed radii.
-pub(crate) fn finish(mesh: &Mesh, topology: &Topology, raw: RawLine) -> Centerline {
+pub(crate) fn finish(mesh: &Mesh, topology: &Topology, mut raw: RawLine) -> Centerline {
+    fill_chords(mesh, topology, &mut raw);
     // The points themselves smoothed over two radii either way: on folds and on coarse
     // meshes the cuts' errors alternate from station to station and average out, and on a
     // fold's flank a cut shifts with any tilt, so the flanks count for less.

@@ -171,10 +171,10 @@ fn polyline_length(points: &[DVec3]) -> f64 {
 /// loops split the front into a tree; `--trunk` gives the tube end to end.
 #[test]
 fn closed_intestines_run_between_the_midlines_ends() {
-    // The least coverage of the midline: measured 94.2% (small) and 98.2% (large) by this
-    // count, kept from slipping back.
+    // The least coverage of the midline: the issue asks 95% of the small intestine's; measured
+    // 95.8% (small) and 98.2% (large) by this count.
     for (surface, path, handle, least) in [
-        ("gca00090_small_intestine_20k.ply", "gca00090_small_intestine_path.jsn", false, 0.935),
+        ("gca00090_small_intestine_20k.ply", "gca00090_small_intestine_path.jsn", false, 0.95),
         ("gca00090_large_intestine_20k.ply", "gca00090_large_intestine_path.jsn", true, 0.97),
     ] {
         let (Some(mesh_path), Some(reference)) = (real(surface), midline(path)) else { return };

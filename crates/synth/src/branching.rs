@@ -9,7 +9,7 @@ use lumen_mesh::{Mesh, Topology};
 
 use crate::branch::BranchAxis;
 use crate::clip::EndPlane;
-use crate::error::check;
+use crate::error::{check, check_triangles};
 use crate::field::CurveField;
 use crate::implicit::OneTube;
 use crate::irregular::{irregular_mesh, MeshSpec};
@@ -85,8 +85,7 @@ pub(crate) fn check_common(
     for &ratio in ratios {
         check(ratio > 0.3 && ratio <= 1.0, name, ratio, "must be in (0.3, 1]")?;
     }
-    check(triangles >= 1_000, "triangles", triangles as f64, "must be at least 1000")?;
-    check(triangles <= 400_000_000, "triangles", triangles as f64, "must be at most 4e8")
+    check_triangles(triangles)
 }
 
 /// Checks that a branch of radius `radius` can be `length` long.

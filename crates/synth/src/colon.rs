@@ -6,7 +6,7 @@ use std::f64::consts::{PI, TAU};
 use glam::DVec3;
 
 use crate::clip::EndPlane;
-use crate::error::check;
+use crate::error::{check, check_triangles};
 use crate::field::TubeCurve;
 use crate::irregular::{irregular_tube, TubeSpec};
 use crate::isosurface::Band;
@@ -100,18 +100,7 @@ impl ColonParams {
             self.length,
             "must be at most 1000 maximum radii",
         )?;
-        check(
-            self.triangles >= 1_000,
-            "triangles",
-            self.triangles as f64,
-            "must be at least 1000",
-        )?;
-        check(
-            self.triangles <= 400_000_000,
-            "triangles",
-            self.triangles as f64,
-            "must be at most 4e8",
-        )?;
+        check_triangles(self.triangles)?;
         let bend = 2.0 * r_max;
         Ok(Geometry {
             r_min: self.radius * (1.0 - self.fold_amplitude),

@@ -78,3 +78,10 @@ pub(crate) fn check(
         Err(SynthError::InvalidParameter { name, value, reason })
     }
 }
+
+/// Checks a requested triangle count against the generators' range, [1000, 4e8].
+pub(crate) fn check_triangles(triangles: usize) -> Result<(), SynthError> {
+    let t = triangles as f64;
+    check(triangles >= 1_000, "triangles", t, "must be at least 1000")?;
+    check(triangles <= 400_000_000, "triangles", t, "must be at most 4e8")
+}

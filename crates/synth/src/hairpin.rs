@@ -7,7 +7,7 @@ use glam::DVec3;
 
 use crate::branch::BranchAxis;
 use crate::branching::{check_length, mesh_tree, TreePlan};
-use crate::error::check;
+use crate::error::{check, check_triangles};
 use crate::{SynthError, Truth, Tube};
 
 /// Two straight legs `leg_length` long, side by side along `z` and joined at `z = leg_length`
@@ -52,10 +52,10 @@ impl HairpinParams {
         check(r.is_finite() && r > 0.0, "radius", r, "must be finite and > 0")?;
         check_length("leg_length", self.leg_length, r)?;
         check(
-            self.bend_radius.is_finite() && self.bend_radius >= 1.2 * r,
+            self.bend_radius.is_finite() && self.bend_radius >= 1.5 * r,
             "bend_radius",
             self.bend_radius,
-            "must be at least 1.2 radii (the legs' walls must stay apart)",
+            "must be at least 1.5 radii (the legs' walls must stay a radius apart)",
         )?;
         check(
             (0.2..=0.8).contains(&self.tunnel_ratio),
@@ -63,18 +63,7 @@ impl HairpinParams {
             self.tunnel_ratio,
             "must be in [0.2, 0.8]",
         )?;
-        check(
-            self.triangles >= 1_000,
-            "triangles",
-            self.triangles as f64,
-            "must be at least 1000",
-        )?;
-        check(
-            self.triangles <= 400_000_000,
-            "triangles",
-            self.triangles as f64,
-            "must be at most 4e8",
-        )
+        check_triangles(self.triangles)
     }
 }
 
@@ -142,6 +131,19 @@ mod tests {
                 let across = DVec3::new(0.0, p.y, p.z - 0.5 * params.leg_length).length();
                 let on_tunnel = (across - tunnel_r).abs() < 0.1 * params.radius;
                 assert!((axis - params.radius).abs() < 0.1 * params.radius || on_tunnel, "{p}");
+            }
+        }
+    }
+
+    #[test]
+    fn legs_too_close_or_a_tunnel_too_wide_is_an_invalid_parameter() {
+        for (params, field) in [
+            (HairpinParams { bend_radius: 7.0, ..HairpinParams::default() }, "bend_radius"),
+            (HairpinParams { tunnel_ratio: 0.9, ..HairpinParams::default() }, "tunnel_ratio"),
+        ] {
+            match hairpin(&params) {
+                Err(SynthError::InvalidParameter { name, .. }) => assert_eq!(name, field),
+                other => panic!("{field}: {other:?}"),
             }
         }
     }

@@ -1,4 +1,4 @@
-//! A junction's chords to its branches filled in by cuts across them.
+//! Long chords of a line near the wall filled in by cuts across them.
 
 use glam::DVec3;
 use lumen_mesh::{Mesh, Topology, VertexId};
@@ -7,44 +7,75 @@ use crate::inscribed::nearest_vertex;
 use crate::planar::RawLine;
 use crate::plane_cut::{cut_polygon_edges, polygon_centroid, polygon_contains, radii_about, Plane};
 
-/// Fills the chord between a branch's junction end (`at_end`: its last point, else its first)
-/// and its nearest point kept, where that is longer than `GAP` radii and its midpoint nearer
-/// the wall than `CLEARANCE` radii: the cuts across the chord, every half radius, whose
-/// centroids lie inside them and within a radius of the chord and whose sections are about
-/// the branch's size, in order.
+/// Fills each chord between consecutive points longer than `GAP` radii (the lesser of its
+/// ends') whose midpoint is nearer the wall than `CLEARANCE` radii: the cuts across it, every
+/// half radius, whose centroids lie inside them and within a radius of the chord and whose
+/// sections are about the line's size there, in order.
 ///
-/// Trimming a branch back to its junction drops its points across the fork, and a bowel that
-/// forks where two loops touch can run a long way round there before its points resume: the
-/// chord alone cuts across the bend, near the wall. (A real fork's chord runs down its
-/// child's lumen and is left alone: cuts near the fork span the branches.)
-pub(crate) fn bridge(mesh: &Mesh, topology: &Topology, line: &mut RawLine, at_end: bool) {
+/// Dropped cuts leave chords, and on a tight bend a chord cuts the corner near the inner
+/// wall. At a junction the branches lose their points across the fork, and a bowel that forks
+/// where two loops touch can run a long way round there: the chord cuts across the bend. (A
+/// chord down the lumen, a real fork's child, is left as it is: cuts near the fork span the
+/// branches.)
+pub(crate) fn fill_chords(mesh: &Mesh, topology: &Topology, line: &mut RawLine) {
     let n = line.points.len();
-    if n < 3 {
+    let fills: Vec<(usize, Vec<Fill>)> = (0..n.saturating_sub(1))
+        .filter_map(|i| Some((i, chord_cuts(mesh, topology, line, i)?)))
+        .collect();
+    if fills.is_empty() {
         return;
     }
-    let (j_at, kept_at) = if at_end { (n - 1, n - 2) } else { (0, 1) };
-    let (j, kept) = (line.points[j_at], line.points[kept_at]);
-    let r = line.radii[kept_at];
-    let length = j.distance(kept);
-    if !(r > 0.0 && length > GAP * r) {
-        return;
+    let old = std::mem::take(line);
+    let mut next = fills.into_iter().peekable();
+    for i in 0..n {
+        line.points.push(old.points[i]);
+        line.radii.push(old.radii[i]);
+        line.areas.push(old.areas[i]);
+        line.walls.push(old.walls[i].clone());
+        if next.peek().is_some_and(|(at, _)| *at == i) {
+            for f in next.next().expect("peeked").1 {
+                line.points.push(f.centroid);
+                line.radii.push(f.radius);
+                line.areas.push(f.area);
+                line.walls.push(vec![f.wall]);
+            }
+        }
     }
-    let normal = (kept - j) / length;
+    line.crescents = old.crescents;
+}
+
+/// A cut filling a chord.
+struct Fill {
+    centroid: DVec3,
+    radius: f64,
+    area: f64,
+    wall: VertexId,
+}
+
+/// The cuts filling the chord from point `i` to the next, in order; `None` if it needs none or
+/// none is found.
+fn chord_cuts(mesh: &Mesh, topology: &Topology, line: &RawLine, i: usize) -> Option<Vec<Fill>> {
+    let (a, b) = (line.points[i], line.points[i + 1]);
+    let r = [line.radii[i], line.radii[i + 1]]
+        .into_iter()
+        .filter(|&r| r > 0.0)
+        .fold(f64::INFINITY, f64::min);
+    let length = a.distance(b);
+    if !(r.is_finite() && length > GAP * r) {
+        return None;
+    }
+    let normal = (b - a) / length;
     let pos = |v: VertexId| DVec3::from(mesh.position(v).map(f64::from));
-    // A chord along the branch's lumen (a real fork's child) is left as it is.
-    let seeds = line.walls[kept_at].iter().copied();
-    let Some((start, clearance)) = nearest_vertex(mesh, topology, (j + kept) / 2.0, seeds) else {
-        return;
-    };
+    let seeds = line.walls[i].iter().chain(&line.walls[i + 1]).copied();
+    let (start, clearance) = nearest_vertex(mesh, topology, (a + b) / 2.0, seeds)?;
     if clearance >= CLEARANCE * r {
-        return;
+        return None;
     }
     let steps = ((length / (0.5 * r)).floor() as usize).min(MAX_CUTS);
     let mut seed = start;
-    let mut found: Vec<(DVec3, f64, f64, VertexId)> = Vec::new();
-    // From the kept point towards the junction, each cut's seed walked from the last one's.
-    for i in (1..steps).rev() {
-        let p = j + (kept - j) * (i as f64 / steps as f64);
+    let mut found = Vec::new();
+    for k in 1..steps {
+        let p = a + (b - a) * (k as f64 / steps as f64);
         seed = nearest_vertex(mesh, topology, p, [seed]).map_or(seed, |(v, _)| v);
         let plane = Plane { origin: p, normal };
         let mut edges = Vec::new();
@@ -59,25 +90,14 @@ pub(crate) fn bridge(mesh: &Mesh, topology: &Topology, line: &mut RawLine, at_en
             && (0.3 * r..1.25 * r).contains(&equivalent)
             && polygon_contains(&polygon, normal, centroid);
         if plausible {
-            let wall = edges.iter().flatten().copied().map(VertexId).min_by(|&a, &b| {
-                pos(a).distance_squared(centroid).total_cmp(&pos(b).distance_squared(centroid))
+            let wall = edges.iter().flatten().copied().map(VertexId).min_by(|&x, &y| {
+                pos(x).distance_squared(centroid).total_cmp(&pos(y).distance_squared(centroid))
             });
-            let (_, mean) = radii_about(&polygon, centroid);
-            found.push((centroid, mean, area, wall.unwrap_or(seed)));
+            let (_, radius) = radii_about(&polygon, centroid);
+            found.push(Fill { centroid, radius, area, wall: wall.unwrap_or(seed) });
         }
     }
-    if found.is_empty() {
-        return;
-    }
-    // `found` runs from the kept point to the junction.
-    if !at_end {
-        found.reverse();
-    }
-    let at = if at_end { n - 1 } else { 1 };
-    line.points.splice(at..at, found.iter().map(|f| f.0));
-    line.radii.splice(at..at, found.iter().map(|f| f.1));
-    line.areas.splice(at..at, found.iter().map(|f| f.2));
-    line.walls.splice(at..at, found.iter().map(|f| vec![f.3]));
+    (!found.is_empty()).then_some(found)
 }
 
 /// A chord longer than this many radii of the point it reaches is filled in,
@@ -133,7 +153,7 @@ mod tests {
         };
         assert!(chord(&line) > 0.5, "the chord leaves the axis");
         let n = line.points.len();
-        bridge(mesh, &topology, &mut line, false);
+        fill_chords(mesh, &topology, &mut line);
         let added = line.points.len() - n;
         assert!(added >= 8, "{added} cuts added");
         let new: Vec<[f64; 3]> = line.points[1..=added].iter().map(|p| p.to_array()).collect();
