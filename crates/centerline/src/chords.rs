@@ -100,7 +100,7 @@ fn chord_cuts(mesh: &Mesh, topology: &Topology, line: &RawLine, i: usize) -> Opt
     (!found.is_empty()).then_some(found)
 }
 
-/// A chord longer than this many radii of the point it reaches is filled in,
+/// A chord longer than this many radii (the lesser of its ends') is filled in,
 const GAP: f64 = 1.0;
 
 /// if its midpoint is nearer the wall than this many radii.
@@ -109,7 +109,7 @@ const CLEARANCE: f64 = 0.5;
 /// Most cuts across one chord (a degenerate branch's radius can be tiny).
 const MAX_CUTS: usize = 64;
 
-/// Faces a bridging cut may walk: a loop round a bowel is a few hundred.
+/// Faces a filling cut may walk: a loop round a bowel is a few hundred.
 const MAX_FACES: usize = 4096;
 
 #[cfg(test)]
@@ -159,7 +159,7 @@ mod tests {
         let new: Vec<[f64; 3]> = line.points[1..=added].iter().map(|p| p.to_array()).collect();
         let err = centerline_error(&new, &tube.truth, 0.0);
         assert!(err.all.max < 0.05, "{err:?}");
-        // In order from the junction end, and no longer a long chord.
+        // In order from the first point, and no longer a long chord.
         let gaps = line.points[..added + 2].windows(2).map(|w| w[0].distance(w[1]));
         assert!(gaps.fold(0.0, f64::max) < 1.5 * r);
         assert_eq!(line.points.len(), line.radii.len());
