@@ -64,30 +64,11 @@ pub(crate) fn hops(
     to: &[VertexId],
     blocked: &[bool],
 ) -> Option<usize> {
-    let n = mesh.vertex_count();
-    let mut seen = if blocked.is_empty() { vec![false; n] } else { blocked.to_vec() };
-    let mut goal = vec![false; n];
+    let mut goal = vec![false; mesh.vertex_count()];
     to.iter().for_each(|v| goal[v.idx()] = true);
-    let mut layer: Vec<VertexId> = from.iter().copied().filter(|v| !seen[v.idx()]).collect();
-    layer.iter().for_each(|v| seen[v.idx()] = true);
-    for hops in 0.. {
-        if layer.is_empty() {
-            return None;
-        }
-        if layer.iter().any(|v| goal[v.idx()]) {
-            return Some(hops);
-        }
-        let mut next = Vec::new();
-        for &v in &layer {
-            topology.for_each_neighbour(v, |w| {
-                if !std::mem::replace(&mut seen[w.idx()], true) {
-                    next.push(w);
-                }
-            });
-        }
-        layer = next;
-    }
-    unreachable!("a search over finitely many vertices ends")
+    let (layer, hops) =
+        layers(mesh, topology, from, blocked, |layer| layer.iter().any(|v| goal[v.idx()]))?;
+    layer.iter().any(|v| goal[v.idx()]).then_some(hops)
 }
 
 /// The vertex a breadth-first search from `from` reaches last (the lowest-numbered of the
@@ -99,6 +80,20 @@ fn farthest(
     from: &[VertexId],
     blocked: &[bool],
 ) -> Option<(VertexId, usize)> {
+    let (layer, hops) = layers(mesh, topology, from, blocked, |_| false)?;
+    layer.iter().copied().min().map(|v| (v, hops))
+}
+
+/// Breadth-first layers from `from`, stepping on no vertex marked in `blocked` (none if it is
+/// empty): the first layer `stop` accepts, or else the last, with its hop count; `None` if
+/// `from` has no vertex left.
+fn layers(
+    mesh: &Mesh,
+    topology: &Topology,
+    from: &[VertexId],
+    blocked: &[bool],
+    stop: impl Fn(&[VertexId]) -> bool,
+) -> Option<(Vec<VertexId>, usize)> {
     let mut seen =
         if blocked.is_empty() { vec![false; mesh.vertex_count()] } else { blocked.to_vec() };
     let mut layer: Vec<VertexId> = Vec::new();
@@ -107,7 +102,13 @@ fn farthest(
             layer.push(v);
         }
     }
+    if layer.is_empty() {
+        return None;
+    }
     for hops in 0.. {
+        if stop(&layer) {
+            return Some((layer, hops));
+        }
         let mut next = Vec::new();
         for &v in &layer {
             topology.for_each_neighbour(v, |w| {
@@ -117,7 +118,7 @@ fn farthest(
             });
         }
         if next.is_empty() {
-            return layer.iter().copied().min().map(|v| (v, hops));
+            return Some((layer, hops));
         }
         layer = next;
     }

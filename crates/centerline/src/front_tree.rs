@@ -219,21 +219,16 @@ pub(crate) fn front_tree(
     // Subtree height and whether it reaches an outlet, children before parents.
     let mut height = vec![0u32; nodes];
     let mut reaches = vec![false; nodes];
-    // Whether it runs into a cut handle (a piece beside a `blocked` vertex).
-    let mut at_cut: Vec<bool> = if blocked.is_empty() {
-        vec![false; nodes]
-    } else {
-        (0..nodes)
-            .into_par_iter()
-            .map(|d| {
-                let mut beside = false;
-                for &v in pieces.group(d) {
-                    topology.for_each_neighbour(v, |w| beside |= blocked[w.idx()]);
-                }
-                beside
-            })
-            .collect()
-    };
+    // Whether it runs into a cut handle (a piece beside a `blocked` vertex): only the cut's
+    // neighbours are looked at.
+    let mut at_cut = vec![false; nodes];
+    for v in (0..blocked.len() as u32).map(VertexId).filter(|v| blocked[v.idx()]) {
+        topology.for_each_neighbour(v, |w| {
+            if let Some(d) = node_of(w) {
+                at_cut[d as usize] = true;
+            }
+        });
+    }
     for d in (0..nodes).rev() {
         reaches[d] |= outlet_of[d] != NONE;
         let p = parent[d];
