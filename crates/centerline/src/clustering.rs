@@ -169,15 +169,81 @@ mod tests {
         assert_eq!(end_sections(&mesh, &loops, true).inlet, loops.group(0));
     }
 
+    /// Single linkage as its definition reads: merge the two clusters with the closest pair
+    /// of points until two are left.
+    fn agglomerate_to_two(mesh: &Mesh, vs: &[VertexId]) -> Vec<Vec<VertexId>> {
+        let mut clusters: Vec<Vec<VertexId>> = vs.iter().map(|&v| vec![v]).collect();
+        while clusters.len() > 2 {
+            let linkage = |a: &[VertexId], b: &[VertexId]| {
+                let d = |u: &VertexId, w: &VertexId| dist2(pos(mesh, *u), pos(mesh, *w));
+                a.iter().flat_map(|u| b.iter().map(move |w| d(u, w))).fold(f64::INFINITY, f64::min)
+            };
+            let (mut best, mut pair) = (f64::INFINITY, (0, 1));
+            for i in 0..clusters.len() {
+                for j in i + 1..clusters.len() {
+                    let d = linkage(&clusters[i], &clusters[j]);
+                    if d < best {
+                        (best, pair) = (d, (i, j));
+                    }
+                }
+            }
+            let merged = clusters.swap_remove(pair.1);
+            clusters[pair.0].extend(merged);
+        }
+        for c in &mut clusters {
+            c.sort();
+        }
+        clusters.sort();
+        clusters
+    }
+
     #[test]
     fn close_loops_fall_back_to_exact_linkage() {
-        // Two coarse rings 0.5 apart whose edges are longer than the gap.
+        // Two coarse rings 0.5 apart whose edges are longer than the gap, nudged so that no two
+        // distances tie: the vertices pair up across the gap, so the two clusters are not the
+        // two loops.
         let mut positions = ring(4, 0.0, 3.0);
         positions.extend(ring(4, 0.5, 3.0));
+        for (i, p) in positions.iter_mut().enumerate() {
+            p[0] += 0.05 * (i * i % 7) as f32;
+            p[1] += 0.03 * (i * 5 % 11) as f32;
+        }
         let mesh = Mesh { positions, triangles: vec![] };
         let loops = Csr::from_parts(vec![0, 4, 8], (0..8).map(VertexId).collect());
         assert!(!loops_are_the_clusters(&mesh, &loops));
         let ends = end_sections(&mesh, &loops, false);
-        assert_eq!(ends.inlet.len() + ends.outlet.len(), 8);
+        let mut ours = [ends.inlet.clone(), ends.outlet.clone()];
+        for c in &mut ours {
+            c.sort();
+        }
+        ours.sort();
+        assert_eq!(ours.to_vec(), agglomerate_to_two(&mesh, loops.values()));
+        assert!(ours.iter().all(|c| c.iter().any(|v| v.0 < 4) && c.iter().any(|v| v.0 >= 4)));
+    }
+
+    #[test]
+    fn exact_linkage_agrees_with_merging_closest_clusters() {
+        // Scattered points in two loose clumps, none tied (a fixed pseudo-random sequence).
+        let mut state = 12_345u32;
+        let mut next = || {
+            state = state.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
+            (state >> 8) as f32 / (1 << 24) as f32
+        };
+        for n in [5, 13, 30] {
+            let positions: Vec<[f32; 3]> = (0..n)
+                .map(|i| {
+                    let shift = if i % 3 == 0 { 4.0 } else { 0.0 };
+                    [next() * 3.0 + shift, next() * 3.0, next() * 3.0]
+                })
+                .collect();
+            let mesh = Mesh { positions, triangles: vec![] };
+            let vs: Vec<VertexId> = (0..n).map(VertexId).collect();
+            let (mut a, mut b) = single_linkage_two_clusters(&mesh, &vs);
+            a.sort();
+            b.sort();
+            let mut ours = vec![a, b];
+            ours.sort();
+            assert_eq!(ours, agglomerate_to_two(&mesh, &vs), "{n} points");
+        }
     }
 }

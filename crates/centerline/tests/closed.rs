@@ -32,6 +32,7 @@ fn assert_end_to_end(params: &HelixParams, tube: &Tube) {
         "ends {first:?} {last:?}"
     );
     let err = centerline_error(&cl.points, &tube.truth, 2.0 * r);
+    assert!(err.coverage >= 0.98, "{err:?}");
     assert!(err.core.mean <= 0.0075, "{err:?}");
     assert!(err.core.p95 <= 0.015, "{err:?}");
     assert!(err.core.max <= 0.02, "{err:?}");
@@ -64,7 +65,13 @@ fn closed_colon_is_extracted_end_to_end() {
     let cl = extract(&tube.mesh, &Options::default()).unwrap();
     let r = params.radius;
     let (first, last) = (to_ends(cl.points[0], &tube), to_ends(*cl.points.last().unwrap(), &tube));
-    assert!(first.iter().any(|&d| d <= 1.5 * r) && last.iter().any(|&d| d <= 1.5 * r));
+    let near = |d: [f64; 2], k: usize| d[k] <= 1.5 * r;
+    assert!(
+        (near(first, 0) && near(last, 1)) || (near(first, 1) && near(last, 0)),
+        "ends {first:?} {last:?}: not at the two caps"
+    );
     let err = centerline_error(&cl.points, &tube.truth, 2.0 * r);
+    // End to end: the whole truth covered, not half of it between the right ends.
+    assert!(err.coverage >= 0.98, "{err:?}");
     assert!(err.core.mean <= 0.01 && err.core.p95 <= 0.03 && err.core.max <= 0.05, "{err:?}");
 }

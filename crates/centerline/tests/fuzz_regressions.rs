@@ -2,7 +2,10 @@
 //! through the target's own mesh builder and checks its invariants, plus what each finding
 //! broke.
 
-use lumen_centerline::{end_sections, external_vertices, extract, sections, Method, Options};
+use lumen_centerline::{
+    end_sections, external_vertices, extract, extract_tree, sections, Centerline, CenterlineError,
+    Method, Options,
+};
 use lumen_mesh::{Mesh, Topology};
 
 #[path = "../../../fuzz/fuzz_targets/pipeline_mesh.rs"]
@@ -17,33 +20,63 @@ fn finding(name: &str) -> Mesh {
     pipeline_mesh::mesh_from(&data).expect("the finding builds a mesh")
 }
 
-/// Points inside the mesh's bounding box, finite radii, for both methods where they succeed.
-fn assert_invariants(mesh: &Mesh, name: &str) {
+/// What each committed finding must give, by both methods: a centerline, or a refusal as
+/// a branching surface (whose tree is then checked instead).
+const EXPECTED: [(&str, Outcome); 4] = [
+    ("bowtie_loops", Outcome::Extracts),
+    ("folded_end_loop", Outcome::Branching),
+    ("spike_on_wall", Outcome::Extracts),
+    ("spiky_triangular_prism", Outcome::Extracts),
+];
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Outcome {
+    Extracts,
+    Branching,
+}
+
+/// Points inside the mesh's bounding box and finite radii.
+fn assert_invariants(mesh: &Mesh, cl: &Centerline, what: &str) {
     let (lo, hi) = mesh.bounding_box().unwrap();
-    for method in [Method::Paper, Method::Planar] {
-        let Ok(cl) = extract(mesh, &Options { method, ..Options::default() }) else { continue };
-        for p in &cl.points {
-            for k in 0..3 {
-                let slack = 1e-3 * (1.0 + (hi[k] - lo[k]) as f64);
-                let inside = p[k] >= lo[k] as f64 - slack && p[k] <= hi[k] as f64 + slack;
-                assert!(inside, "{name}: {method:?} point {p:?} outside the box");
-            }
+    for p in &cl.points {
+        for k in 0..3 {
+            let slack = 1e-3 * (1.0 + (hi[k] - lo[k]) as f64);
+            let inside = p[k] >= lo[k] as f64 - slack && p[k] <= hi[k] as f64 + slack;
+            assert!(inside, "{what}: point {p:?} outside the box");
         }
-        assert!(cl.radii.iter().chain(&cl.section_radii).all(|r| r.is_finite() && *r >= 0.0));
     }
+    assert!(!cl.is_empty(), "{what}: no points");
+    assert!(cl.radii.iter().chain(&cl.section_radii).all(|r| r.is_finite() && *r >= 0.0));
 }
 
 #[test]
 fn committed_pipeline_findings_keep_their_invariants() {
-    let mut replayed = 0;
-    for entry in std::fs::read_dir(dir()).expect("the regressions folder") {
-        let path = entry.unwrap().path();
-        let data = std::fs::read(&path).unwrap();
-        let Some(mesh) = pipeline_mesh::mesh_from(&data) else { continue };
-        assert_invariants(&mesh, &path.display().to_string());
-        replayed += 1;
+    let mut names: Vec<String> = std::fs::read_dir(dir())
+        .expect("the regressions folder")
+        .map(|e| e.unwrap().file_name().into_string().unwrap())
+        .collect();
+    names.sort();
+    let listed: Vec<&str> = EXPECTED.iter().map(|(name, _)| *name).collect();
+    assert_eq!(names, listed, "each finding in {} needs its expected outcome", dir().display());
+    for (name, outcome) in EXPECTED {
+        let mesh = finding(name);
+        for method in [Method::Paper, Method::Planar] {
+            let options = Options { method, ..Options::default() };
+            let what = format!("{name} ({method:?})");
+            match (outcome, extract(&mesh, &options)) {
+                (Outcome::Extracts, Ok(cl)) => assert_invariants(&mesh, &cl, &what),
+                (Outcome::Branching, Err(CenterlineError::Branching { .. })) => {
+                    let tree = extract_tree(&mesh, &options).unwrap();
+                    for cl in &tree.branches {
+                        assert_invariants(&mesh, cl, &what);
+                    }
+                }
+                (_, result) => {
+                    panic!("{what}: expected {outcome:?}, got {:?}", result.map(|c| c.len()))
+                }
+            }
+        }
     }
-    assert!(replayed >= 4, "only {replayed} findings replayed from {}", dir().display());
 }
 
 /// A one-band tube with two faces removed: its boundary loops pass through bowtie vertices,

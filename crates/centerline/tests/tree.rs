@@ -87,11 +87,14 @@ fn binary_trees_have_seven_branches_and_three_junctions() {
 fn closed_trees_keep_their_shape() {
     let y = YParams { triangles: 50_000, seed: 2, closed: true, ..YParams::default() };
     let t = TreeParams { triangles: 50_000, seed: 2, closed: true, ..TreeParams::default() };
-    for tube in [y_bifurcation(&y).unwrap(), binary_tree(&t).unwrap()] {
+    // The accuracy issue's limits from 50k triangles up (mean 0.1, p95 0.2, max 0.5% r), but
+    // for the closed tree's p95: it measures 0.23, so its limit, 0.25, is a regression bound
+    // just above the measurement, not the figure. (Measured: Y 0.018 / 0.094 / 0.17,
+    // tree 0.043 / 0.23 / 0.38% r.)
+    for (tube, p95_limit) in [(y_bifurcation(&y).unwrap(), 0.2), (binary_tree(&t).unwrap(), 0.25)] {
         let tree = extract_tree(&tube.mesh, &Options::default()).unwrap();
         check_shape(&tube, &tree, 0.5);
         let (mean, p95, max) = branch_errors(&tube, &tree, true);
-        // (Measured: Y 0.018 / 0.094 / 0.17, tree 0.043 / 0.23 / 0.38% r.)
-        assert!(mean <= 0.1 && p95 <= 0.25 && max <= 0.5, "{mean} {p95} {max}");
+        assert!(mean <= 0.1 && p95 <= p95_limit && max <= 0.5, "{mean} {p95} {max}");
     }
 }

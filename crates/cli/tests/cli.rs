@@ -149,8 +149,19 @@ fn writing_over_the_input_is_refused() {
 
 #[test]
 fn unknown_method_is_a_usage_error() {
-    let out = lumen(&["extract", "m.ply", "--method", "voronoi"]);
+    let mesh = scratch("helix_method.ply");
+    synth_helix(&mesh, false);
+    let csv = scratch("helix_method.csv");
+    let args = |method| {
+        ["extract", mesh.to_str().unwrap(), "-o", csv.to_str().unwrap(), "--method", method]
+    };
+    let out = lumen(&args("voronoi"));
     assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("unknown method `voronoi` (known: planar, paper)"), "{err}");
+    assert!(!csv.exists());
+    // The same command with a known method runs.
+    assert!(lumen(&args("paper")).status.success());
 }
 
 /// `lumen info MESH | head -0`: the reader going away ends lumen quietly, not with a panic.
@@ -265,6 +276,24 @@ fn batch_goes_on_past_a_failure_and_reports_every_input() {
     let ok: Vec<bool> =
         json["results"].as_array().unwrap().iter().map(|r| r["ok"].as_bool().unwrap()).collect();
     assert_eq!(ok, [true, true, false]);
+    // Two inputs that would write one name are refused before anything runs.
+    let other = scratch("batch-other");
+    std::fs::create_dir_all(&other).unwrap();
+    std::fs::copy(dir.join("a.ply"), other.join("a.ply")).unwrap();
+    let clash_dir = scratch("batch-clash");
+    let (a, a2) = (dir.join("a.ply"), other.join("a.ply"));
+    let out = lumen(&[
+        "extract",
+        a.to_str().unwrap(),
+        a2.to_str().unwrap(),
+        "--out-dir",
+        clash_dir.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    let clash = clash_dir.join("a_centerline.csv");
+    assert!(err.contains(&format!("would both write {}", clash.display())), "{err}");
+    assert!(!clash_dir.exists(), "nothing written: {}", clash_dir.display());
     // Several inputs without --out-dir is a usage error.
     let a = dir.join("a.ply");
     let out = lumen(&["extract", a.to_str().unwrap(), a.to_str().unwrap()]);

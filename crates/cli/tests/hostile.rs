@@ -209,8 +209,21 @@ fn inconsistent_orientation_changes_nothing_but_is_reported() {
     let topology = Topology::build(&mesh).unwrap();
     assert_eq!(topology.boundary_loops().len(), 2);
     let d = Diagnosis::of(&mesh, &topology);
-    // Every third face flipped: each has three edges, none shared by two flipped faces here.
-    assert!(d.flipped_edges.len() >= mesh.face_count() / 3, "{}", d.flipped_edges.len());
+    // Every edge between a flipped face and an unflipped one, counted here by brute force.
+    let mut runs: std::collections::HashMap<[u32; 2], Vec<bool>> = Default::default();
+    for t in &mesh.triangles {
+        for k in 0..3 {
+            let (a, b) = (t[k], t[(k + 1) % 3]);
+            runs.entry([a.min(b), a.max(b)]).or_default().push(a < b);
+        }
+    }
+    let mut expected: Vec<[u32; 2]> =
+        runs.into_iter().filter(|(_, d)| d.len() == 2 && d[0] == d[1]).map(|(e, _)| e).collect();
+    expected.sort();
+    let mut found: Vec<[u32; 2]> = d.flipped_edges.iter().map(|e| [e[0].0, e[1].0]).collect();
+    found.sort();
+    assert!(expected.len() > mesh.face_count() / 3, "{} flipped edges", expected.len());
+    assert_eq!(found, expected);
     let cl = extract(&mesh, &Options::default()).unwrap();
     assert!(max_gap(&base, &cl) < 1e-4 * 5.0, "moved by {}", max_gap(&base, &cl));
 }
@@ -306,17 +319,18 @@ fn mixed_line_endings_and_comments_read_alike() {
 fn check_lists_problems_and_exits_3_and_repair_makes_it_extractable() {
     let mut mesh = tube();
     let seventh = mesh.triangles[7];
+    // The copy is the repeat: face `copy`, after every face of the tube.
+    let copy = mesh.face_count();
     mesh.triangles.push(seventh);
+    let isolated = mesh.vertex_count();
     mesh.positions.push([0.0, 0.0, 0.0]);
     let path = write("dup.ply", &mesh);
     let out = lumen(&["check", path.to_str().unwrap()]);
     assert_eq!(out.status.code(), Some(3));
     let text = String::from_utf8_lossy(&out.stdout);
-    assert!(
-        text.contains("duplicated faces       1: 7") || text.contains("duplicated faces"),
-        "{text}"
-    );
-    assert!(text.contains("isolated vertices"), "{text}");
+    let line = |name: &str| text.lines().find(|l| l.trim_start().starts_with(name)).map(str::trim);
+    assert_eq!(line("duplicated faces"), Some(&*format!("duplicated faces       1: {copy}")));
+    assert_eq!(line("isolated vertices"), Some(&*format!("isolated vertices      1: {isolated}")));
     let csv = scratch("dup.csv");
     let out = lumen(&["extract", path.to_str().unwrap(), "-o", csv.to_str().unwrap(), "--repair"]);
     assert!(out.status.success(), "{}", stderr(&out));
@@ -327,9 +341,45 @@ fn check_lists_problems_and_exits_3_and_repair_makes_it_extractable() {
 }
 
 #[test]
-fn welding_joins_a_tube_cut_open_along_a_seam() {
-    // Every vertex duplicated, half the faces moved to the copies: two pieces until welded.
-    let mesh = tube();
+fn check_json_names_each_problem_and_its_elements() {
+    let mut mesh = tube();
+    let copy = mesh.face_count();
+    mesh.triangles.push(mesh.triangles[7]);
+    let isolated = mesh.vertex_count();
+    mesh.positions.push([0.0, 0.0, 0.0]);
+    let out = lumen(&["check", write("dup_json.ply", &mesh).to_str().unwrap(), "--json"]);
+    assert_eq!(out.status.code(), Some(3), "{}", stderr(&out));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let p = &v["problems"];
+    assert_eq!(p["duplicated_faces"], serde_json::json!({ "count": 1, "at": [copy] }));
+    assert_eq!(p["isolated_vertices"], serde_json::json!({ "count": 1, "at": [isolated] }));
+    // The copy's edges are each shared by three faces: the copy, face 7 and its neighbour.
+    let mut corners = mesh.triangles[7];
+    corners.sort();
+    let [a, b, c] = corners;
+    assert_eq!(p["non_manifold_edges"]["at"], serde_json::json!([[a, b], [a, c], [b, c]]));
+    assert_eq!(p["non_manifold_vertices"]["at"], serde_json::json!(corners));
+    for quiet in ["degenerate_faces", "zero_area_faces", "flipped_edges", "handles"] {
+        assert_eq!(p[quiet]["count"], 0, "{quiet}: {v}");
+    }
+    assert_eq!(v["summary"]["problems"], 4);
+    assert_eq!(v["summary"]["clean"], false);
+    assert_eq!(v["summary"]["triangles"].as_u64(), Some(copy as u64 + 1));
+    assert_eq!(v["components"].as_array().unwrap().len(), 1);
+    assert_eq!(v["components"][0]["boundary_loops"], 2);
+
+    let out = lumen(&["check", write("clean_json.ply", &tube()).to_str().unwrap(), "--json"]);
+    assert_eq!(out.status.code(), Some(0));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(
+        (v["summary"]["clean"].as_bool(), v["summary"]["problems"].as_u64()),
+        (Some(true), Some(0))
+    );
+}
+
+/// The tube with every vertex duplicated 1e-6 away and half its faces moved to the copies:
+/// in pieces until welded.
+fn seam_split(mesh: &Mesh) -> Mesh {
     let n = mesh.vertex_count() as u32;
     let mut positions = mesh.positions.clone();
     positions.extend(mesh.positions.iter().map(|p| p.map(|c| c + 1e-6)));
@@ -339,7 +389,53 @@ fn welding_joins_a_tube_cut_open_along_a_seam() {
         .enumerate()
         .map(|(f, t)| if f % 2 == 0 { *t } else { t.map(|v| v + n) })
         .collect();
-    let split = Mesh::new(positions, triangles).unwrap();
+    Mesh::new(positions, triangles).unwrap()
+}
+
+#[test]
+fn weld_tolerance_through_the_cli_joins_the_seam() {
+    let mesh = tube();
+    let split = write("seam.ply", &seam_split(&mesh));
+    let csv = scratch("seam.csv");
+    let (input, output) = (split.to_str().unwrap(), csv.to_str().unwrap());
+    // Exact welding (the default) leaves the copies apart.
+    let out = lumen(&["extract", input, "-o", output, "--repair"]);
+    assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
+    assert!(!csv.exists());
+    let out = lumen(&["extract", input, "-o", output, "--repair", "--weld-tolerance", "1e-4"]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let welded = format!("{} vertices welded", mesh.vertex_count());
+    assert!(stderr(&out).contains(&welded), "{}", stderr(&out));
+    let clean = scratch("seam_clean.csv");
+    let clean_mesh = write("seam_clean.ply", &mesh);
+    assert!(lumen(&["extract", clean_mesh.to_str().unwrap(), "-o", clean.to_str().unwrap()])
+        .status
+        .success());
+    let rows = |p: &PathBuf| -> Vec<[f64; 3]> {
+        let text = std::fs::read_to_string(p).unwrap();
+        text.lines()
+            .skip(1)
+            .map(|l| {
+                let v: Vec<f64> = l.split(',').take(3).map(|c| c.parse().unwrap()).collect();
+                [v[0], v[1], v[2]]
+            })
+            .collect()
+    };
+    let (a, b) = (rows(&csv), rows(&clean));
+    assert_eq!(a.len(), b.len());
+    let d = |p: &[f64; 3], q: &[f64; 3]| (0..3).map(|k| (p[k] - q[k]).powi(2)).sum::<f64>();
+    let gap = a.iter().zip(&b).map(|(p, q)| d(p, q).sqrt()).fold(0.0, f64::max);
+    assert!(gap < 1e-4, "welded centerline {gap} from the clean one");
+    // Without --repair the tolerance is a usage error.
+    let out = lumen(&["extract", input, "-o", output, "--weld-tolerance", "1e-4"]);
+    assert_eq!(out.status.code(), Some(2));
+}
+
+#[test]
+fn welding_joins_a_tube_cut_open_along_a_seam() {
+    let mesh = tube();
+    let n = mesh.vertex_count() as u32;
+    let split = seam_split(&mesh);
     assert!(extract(&split, &Options::default()).is_err());
     let options = RepairOptions { weld_tolerance: 1e-4, ..RepairOptions::default() };
     let (welded, report) = repair(&split, &options).unwrap();
@@ -361,5 +457,6 @@ fn tiny_components_are_dropped_by_repair() {
     ));
     let (fixed, report) = repair(&mesh, &RepairOptions::default()).unwrap();
     assert_eq!((report.tiny_components, report.tiny_component_faces), (1, 1));
-    assert!(extract(&fixed, &Options::default()).is_ok());
+    let base = extract(&tube(), &Options::default()).unwrap();
+    assert!(max_gap(&base, &extract(&fixed, &Options::default()).unwrap()) < 1e-9);
 }

@@ -1,27 +1,15 @@
-//! Real anatomical surfaces from `../shared/data/real/` (skipped where that folder is absent).
-
-use std::path::PathBuf;
+//! Real anatomical surfaces from `../shared/data/real/`: each file judged on its own, skipped
+//! out loud where it is absent (a failure with `LUMEN_REQUIRE_REAL_DATA=1`).
 
 use glam::DVec3;
 use lumen_centerline::{extract, extract_tree, CenterlineTree, Method, Options};
-
-fn real(name: &str) -> Option<PathBuf> {
-    let dir = std::env::var_os("LUMEN_REAL_DATA").map(PathBuf::from).unwrap_or_else(|| {
-        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared/data/real")
-    });
-    let path = dir.join(name);
-    if path.exists() {
-        Some(path)
-    } else {
-        eprintln!("skipping: {} not found", path.display());
-        None
-    }
-}
+use lumen_test_fixtures::real_file as real;
 
 #[test]
 fn open_descending_colon_extracts_with_both_methods() {
     let Some(path) = real("gca00020_colon_descending_DSJ-SF-.ply") else { return };
     let mesh = lumen_io::read_mesh(&path).unwrap();
+    // The source's counts (shared/data/real/README.md: V and T, as VTK read the GCA file).
     assert_eq!((mesh.vertex_count(), mesh.face_count()), (9_421, 18_644));
     for method in [Method::Paper, Method::Planar] {
         check_colon_centerline(&mesh, method);
@@ -146,20 +134,12 @@ fn point_triangle_distance(p: DVec3, t: &[DVec3; 3]) -> f64 {
     p.distance(closest)
 }
 
-/// The authors' midline of a GCA surface (`{n, points, ...}`, points flat or as triples).
+/// The authors' midline of a GCA surface, `None` where the file is absent; a file that is
+/// present but unreadable fails the test.
 fn midline(name: &str) -> Option<Vec<DVec3>> {
     let path = real(&format!("reference_centerlines/{name}"))?;
-    let json: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(path).ok()?).ok()?;
-    let flat: Vec<f64> = json["points"]
-        .as_array()?
-        .iter()
-        .flat_map(|p| match p.as_array() {
-            Some(xyz) => xyz.iter().filter_map(|c| c.as_f64()).collect::<Vec<_>>(),
-            None => p.as_f64().into_iter().collect(),
-        })
-        .collect();
-    Some(flat.chunks_exact(3).map(|c| DVec3::new(c[0], c[1], c[2])).collect())
+    let points = lumen_test_fixtures::midline(&path).unwrap_or_else(|e| panic!("{e}"));
+    Some(points.into_iter().map(DVec3::from).collect())
 }
 
 fn polyline_length(points: &[DVec3]) -> f64 {
@@ -171,13 +151,14 @@ fn polyline_length(points: &[DVec3]) -> f64 {
 /// loops split the front into a tree; `--trunk` gives the tube end to end.
 #[test]
 fn closed_intestines_run_between_the_midlines_ends() {
-    // The least coverage of the midline: the issue asks 95% of the small intestine's; measured
-    // 95.8% (small) and 98.2% (large) by this count.
+    // The least coverage of the midline. The small intestine's is the issue's figure (95%);
+    // the issue asks only "a usable centerline" of the large one, so its 97% is a regression
+    // bound below what this count measures. Measured: 95.8% (small), 98.2% (large).
     for (surface, path, handle, least) in [
         ("gca00090_small_intestine_20k.ply", "gca00090_small_intestine_path.jsn", false, 0.95),
         ("gca00090_large_intestine_20k.ply", "gca00090_large_intestine_path.jsn", true, 0.97),
     ] {
-        let (Some(mesh_path), Some(reference)) = (real(surface), midline(path)) else { return };
+        let (Some(mesh_path), Some(reference)) = (real(surface), midline(path)) else { continue };
         let csv =
             std::env::temp_dir().join(format!("lumen-real-{}-{surface}.csv", std::process::id()));
         let out = std::process::Command::new(env!("CARGO_BIN_EXE_lumen"))
@@ -264,8 +245,9 @@ fn check_tree(mesh: &lumen_mesh::Mesh, tree: &CenterlineTree) {
 /// Gmsh's vessel trees: a branch ends at each of their open ends.
 #[test]
 fn vessel_trees_have_a_branch_end_at_every_open_end() {
+    // Boundary loops as shared/data/real/README.md counts them (VTK, on the source STLs).
     for (name, loops) in [("gmsh_cerebral_tree.ply", 9), ("gmsh_aorta_patientBIG.ply", 7)] {
-        let Some(path) = real(name) else { return };
+        let Some(path) = real(name) else { continue };
         let mesh = lumen_io::read_mesh(&path).unwrap();
         let tree = extract_tree(&mesh, &Options::default()).unwrap();
         let leaves = (0..tree.len()).filter(|&b| !tree.parents.contains(&Some(b))).count();
@@ -279,28 +261,36 @@ fn vessel_trees_have_a_branch_end_at_every_open_end() {
 /// (which stop short of the caps) within 10% of VMTK's radius of its centerline on average.
 #[test]
 fn aorta_bifurcation_follows_vmtks_centerline() {
-    let Some(reference) = real("reference_centerlines/vmtk_aorta-centerline.vtp") else { return };
-    let vmtk = lumen_io::read_polydata(&reference).unwrap();
-    let radius = &vmtk.point_array("MaximumInscribedSphereRadius").unwrap().values;
-    let lines: Vec<Vec<(DVec3, f64)>> = vmtk
-        .lines
-        .iter()
-        .map(|l| {
-            l.iter().map(|&i| (DVec3::from(vmtk.points[i as usize]), radius[i as usize])).collect()
-        })
-        .collect();
-    assert_eq!(lines.len(), 2);
-    let ends: Vec<(DVec3, f64)> = lines.iter().flat_map(|l| [l[0], *l.last().unwrap()]).collect();
+    // VMTK's lines, with its radius at each point; where the file is absent the shapes are
+    // still checked.
+    let vmtk = real("reference_centerlines/vmtk_aorta-centerline.vtp").map(|path| {
+        let vmtk = lumen_io::read_polydata(&path).unwrap();
+        let radius = &vmtk.point_array("MaximumInscribedSphereRadius").unwrap().values;
+        let lines: Vec<Vec<(DVec3, f64)>> = vmtk
+            .lines
+            .iter()
+            .map(|l| {
+                l.iter()
+                    .map(|&i| (DVec3::from(vmtk.points[i as usize]), radius[i as usize]))
+                    .collect()
+            })
+            .collect();
+        assert_eq!(lines.len(), 2);
+        lines
+    });
     for name in ["vmtk_aorta_bifurcation_open.ply", "vmtk_aorta_bifurcation_closed.ply"] {
-        let Some(path) = real(name) else { return };
+        let Some(path) = real(name) else { continue };
         let mesh = lumen_io::read_mesh(&path).unwrap();
         let tree = extract_tree(&mesh, &Options::default()).unwrap();
         assert_eq!((tree.len(), tree.junctions.len()), (3, 1), "{name}");
         check_tree(&mesh, &tree);
+        let Some(lines) = &vmtk else { continue };
+        let ends: Vec<(DVec3, f64)> =
+            lines.iter().flat_map(|l| [l[0], *l.last().unwrap()]).collect();
         let junction = DVec3::from(tree.junctions[0].point);
         let (mut sum, mut count) = (0.0, 0);
         for p in tree.branches.iter().flat_map(|b| b.points.iter()).map(|&p| DVec3::from(p)) {
-            let (d, r, beyond) = nearest_on(&lines, p);
+            let (d, r, beyond) = nearest_on(lines, p);
             let near_end = ends.iter().any(|&(e, re)| p.distance(e) < re);
             if beyond || near_end || p.distance(junction) < 2.0 * r {
                 continue;
@@ -309,7 +299,6 @@ fn aorta_bifurcation_follows_vmtks_centerline() {
             count += 1;
         }
         let mean = sum / count as f64;
-        eprintln!("{name}: mean {mean:.3} of VMTK's radius over {count} points");
         assert!(count > 20 && mean <= 0.10, "{name}: mean {mean} of VMTK's radius over {count}");
     }
 }

@@ -225,14 +225,26 @@ fn svg_has_one_outlined_polyline_per_branch_in_each_panel() {
 
 #[test]
 fn json_and_ply_centerlines_draw_like_csv() {
-    let (mesh, _) = helix("helix_formats");
+    let (mesh, csv) = helix("helix_formats");
+    let draw = |cl: &Path, name: &str| {
+        let svg = scratch(&format!("helix_formats_{name}.svg"));
+        ok(&lumen(&["render", s(&mesh), s(cl), "-o", s(&svg), "--size", "600", "-q"]));
+        // Every line but the caption, which names the centerline file.
+        let text = std::fs::read_to_string(&svg).unwrap();
+        text.lines()
+            .filter(|l| !l.contains(cl.file_name().unwrap().to_str().unwrap()))
+            .map(String::from)
+            .collect::<Vec<_>>()
+    };
+    let from_csv = draw(&csv, "csv");
+    assert_eq!(from_csv.iter().filter(|l| l.contains(r#"class="outline""#)).count(), 3);
     for ext in ["json", "ply"] {
         let cl = scratch(&format!("helix_formats_cl.{ext}"));
         ok(&lumen(&["extract", s(&mesh), "-o", s(&cl), "-q"]));
-        let svg = scratch(&format!("helix_formats_{ext}.svg"));
-        ok(&lumen(&["render", s(&mesh), s(&cl), "-o", s(&svg), "--size", "600", "-q"]));
-        let text = std::fs::read_to_string(&svg).unwrap();
-        assert_eq!(text.matches(r#"class="outline""#).count(), 3, "{ext}");
+        let other = draw(&cl, ext);
+        assert_eq!(other.len(), from_csv.len(), "{ext}: lines");
+        let differ = other.iter().zip(&from_csv).position(|(a, b)| a != b);
+        assert_eq!(differ, None, "{ext} draws otherwise than the CSV");
     }
 }
 
@@ -303,12 +315,9 @@ fn validate_plot_draws_both_methods() {
 
 #[test]
 fn real_open_colon_renders_with_its_centerline() {
-    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared/data/real");
-    let mesh = dir.join("gca00020_colon_descending_DSJ-SF-.ply");
-    if !mesh.exists() {
-        eprintln!("skipping: {} not found", mesh.display());
+    let Some(mesh) = lumen_test_fixtures::real_file("gca00020_colon_descending_DSJ-SF-.ply") else {
         return;
-    }
+    };
     let png = scratch("colon.png");
     ok(&lumen(&["render", s(&mesh), "-o", s(&png), "--size", "1200", "-q"]));
     check_figure(&png, 1200);

@@ -1,15 +1,17 @@
 //! The VTK readers: every flavour of legacy `.vtk` and XML `.vtp` written here by hand reads
 //! back as the mesh lumen wrote as PLY; skipped sections, strips and polygons; truncation at
-//! every byte; absurd counts; bad indices; and the real files in `../shared/data/real`.
+//! every byte; absurd counts; bad indices; and the real files in `../shared/data/real`
+//! (each skipped out loud where it is absent).
 
 use std::io::Write as _;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use lumen_io::{
     read_mesh, read_mesh_bytes, read_polydata, read_polydata_bytes, write_mesh_to, Format, IoError,
     MeshEncoding,
 };
 use lumen_mesh::Mesh;
+use lumen_test_fixtures::real_file;
 
 mod common;
 use common::largest_allocation;
@@ -953,64 +955,67 @@ POLYGONS 2 2\nOFFSETS vtktypeint64\n0 3\nCONNECTIVITY int\n"
 }
 
 // ---------------------------------------------------------------------------------------
-// Real files (skipped when the shared data is absent).
-
-fn real_data() -> Option<PathBuf> {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/data/real");
-    if dir.is_dir() {
-        Some(dir)
-    } else {
-        println!("note: {} is absent; real-file test skipped", dir.display());
-        None
-    }
-}
+// Real files, each skipped out loud where it is absent (`lumen_test_fixtures::real_file`).
 
 #[test]
 fn real_legacy_meshes_match_their_ply_twins() {
-    let Some(dir) = real_data() else { return };
-    let mut seen = 0;
-    for entry in std::fs::read_dir(dir.join("originals")).unwrap() {
-        let path = entry.unwrap().path();
-        if path.extension().and_then(|e| e.to_str()) != Some("vtk") {
+    // The four GCA surfaces, whose PLYs are conversions of these VTK files
+    // (shared/data/real/README.md).
+    for name in [
+        "gca00020_colon_descending_DSJ-SF-",
+        "gca00020_small_intestine_ileum",
+        "gca00090_large_intestine_20k",
+        "gca00090_small_intestine_20k",
+    ] {
+        let (Some(path), Some(twin)) =
+            (real_file(&format!("originals/{name}.vtk")), real_file(&format!("{name}.ply")))
+        else {
             continue;
-        }
-        let twin = dir.join(path.file_stem().unwrap()).with_extension("ply");
+        };
         let (vtk, ply) = (read_mesh(&path).unwrap(), read_mesh(&twin).unwrap());
         assert_eq!(vtk.positions.len(), ply.positions.len(), "{}", path.display());
         assert_eq!(vtk.triangles, ply.triangles, "{}", path.display());
         // Both are the file's float coordinates, parsed once.
         assert_eq!(vtk.positions, ply.positions, "{}", path.display());
-        seen += 1;
     }
-    assert_eq!(seen, 4);
 }
 
+/// Each reference centerline against the counts in its own header (quoted beside each).
 #[test]
 fn real_reference_centerlines() {
-    let Some(dir) = real_data() else { return };
-    let dir = dir.join("reference_centerlines");
-    let vmtk = read_polydata(&dir.join("vmtk_aorta-centerline.vtp")).unwrap();
-    assert_eq!((vmtk.lines.len(), vmtk.points.len()), (2, 409));
-    assert_eq!(vmtk.lines.values().len(), 409);
-    let radius = vmtk.point_array("MaximumInscribedSphereRadius").unwrap();
-    assert_eq!((radius.components, radius.values.len()), (1, 409));
-    assert!(radius.values.iter().all(|&r| (2.7..7.6).contains(&r)), "{:?}", &radius.values[..5]);
-    assert_eq!(vmtk.point_array("EdgeArray").unwrap().components, 2);
-    assert!(vmtk.polys.is_empty() && vmtk.strips.is_empty());
+    if let Some(path) = real_file("reference_centerlines/vmtk_aorta-centerline.vtp") {
+        let vmtk = read_polydata(&path).unwrap();
+        // `<Piece NumberOfPoints="409" ... NumberOfLines="2">`.
+        assert_eq!((vmtk.lines.len(), vmtk.points.len()), (2, 409));
+        assert_eq!(vmtk.lines.values().len(), 409);
+        let radius = vmtk.point_array("MaximumInscribedSphereRadius").unwrap();
+        assert_eq!((radius.components, radius.values.len()), (1, 409));
+        let sample = &radius.values[..5];
+        assert!(radius.values.iter().all(|&r| (2.7..7.6).contains(&r)), "{sample:?}");
+        // `<DataArray ... Name="EdgeArray" NumberOfComponents="2">`.
+        assert_eq!(vmtk.point_array("EdgeArray").unwrap().components, 2);
+        assert!(vmtk.polys.is_empty() && vmtk.strips.is_empty());
+        // Read as meshes, centerlines are points without triangles.
+        let m = read_mesh(&path).unwrap();
+        assert_eq!((m.positions.len(), m.triangles.len()), (409, 0));
+    }
 
-    let cerebral = read_polydata(&dir.join("gmsh_centerlinesCEREBRAL.vtk")).unwrap();
-    assert_eq!((cerebral.lines.len(), cerebral.points.len()), (8, 12_545));
-    assert_eq!(cerebral.lines.values().len(), 12_553 - 8);
-    let radius = cerebral.point_array("MaximumInscribedSphereRadius").unwrap();
-    assert_eq!(radius.values.len(), 12_545);
-    assert_eq!(cerebral.point_array("EdgeArray").unwrap().components, 2);
+    if let Some(path) = real_file("reference_centerlines/gmsh_centerlinesCEREBRAL.vtk") {
+        let cerebral = read_polydata(&path).unwrap();
+        // `POINTS 12545 float`, `LINES 8 12553`: 8 cells of 12,553 words, a count each.
+        assert_eq!((cerebral.lines.len(), cerebral.points.len()), (8, 12_545));
+        assert_eq!(cerebral.lines.values().len(), 12_553 - 8);
+        let radius = cerebral.point_array("MaximumInscribedSphereRadius").unwrap();
+        assert_eq!(radius.values.len(), 12_545);
+        assert_eq!(cerebral.point_array("EdgeArray").unwrap().components, 2);
+    }
 
-    // An unstructured grid of two-point line cells.
-    let patient = read_polydata(&dir.join("gmsh_centerlinesPATIENT.vtk")).unwrap();
-    assert_eq!((patient.lines.len(), patient.points.len()), (5802, 5808));
-    assert!(patient.lines.iter().all(|l| l.len() == 2));
-    assert_eq!(patient.lines.group(0), [672, 671]);
-    // Read as meshes, centerlines are points without triangles.
-    let m = read_mesh(&dir.join("vmtk_aorta-centerline.vtp")).unwrap();
-    assert_eq!((m.positions.len(), m.triangles.len()), (409, 0));
+    if let Some(path) = real_file("reference_centerlines/gmsh_centerlinesPATIENT.vtk") {
+        // An unstructured grid of two-point line cells: `POINTS 5808 double`,
+        // `CELLS 5802 17406` (5,802 cells of 3 words), the first cell `2 672 671`.
+        let patient = read_polydata(&path).unwrap();
+        assert_eq!((patient.lines.len(), patient.points.len()), (5802, 5808));
+        assert!(patient.lines.iter().all(|l| l.len() == 2));
+        assert_eq!(patient.lines.group(0), [672, 671]);
+    }
 }
