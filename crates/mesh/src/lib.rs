@@ -34,6 +34,7 @@ mod csr;
 mod diagnosis;
 mod error;
 mod ids;
+pub mod marching_tets;
 mod mesh;
 mod repair;
 mod topology;

@@ -15,7 +15,7 @@ use glam::{DQuat, DVec3};
 use rayon::prelude::*;
 
 use crate::implicit::Implicit;
-use crate::marching_tets::{CubeEdge, Patch, TetTable};
+use lumen_mesh::marching_tets::{CubeEdge, Patch, TetTable};
 use crate::rng::SplitMix64;
 use crate::SynthError;
 

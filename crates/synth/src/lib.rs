@@ -69,7 +69,6 @@ mod helix;
 mod implicit;
 mod irregular;
 mod isosurface;
-mod marching_tets;
 mod metrics;
 mod rng;
 mod spline;

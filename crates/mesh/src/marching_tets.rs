@@ -1,24 +1,44 @@
-//! The case table of marching tetrahedra on the Kuhn (Freudenthal) subdivision of a cube.
+//! The case table of marching tetrahedra on the Kuhn (Freudenthal) subdivision of a cube,
+//! shared by lumen-synth's iso-surfaces and lumen-volume's label surfaces.
 //!
 //! Each cube is split into 6 tetrahedra along its main diagonal, one per ordering of the axes.
 //! Neighbouring cubes then split their shared faces the same way, so the extracted surface is
 //! watertight; every tetrahedron edge runs from a corner to a corner with more bits set, so an
-//! edge is named by its start corner and a direction in `{0,1}³` (a 3-bit mask).
+//! edge is named by its start corner and a direction in `{0,1}³` (a 3-bit mask). Where no
+//! grid value equals the iso-level, the surface is the level set of a piecewise-linear
+//! function at a regular value: a closed 2-manifold, every patch oriented from the inside
+//! (negative) corners to the outside ones.
 
-use glam::DVec3;
+type DVec3 = [f64; 3];
+
+impl Default for TetTable {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+fn sub(a: DVec3, b: DVec3) -> DVec3 {
+    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+}
+
+fn add(a: DVec3, b: DVec3) -> DVec3 {
+    [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
+}
 
 /// A tetrahedron edge inside the unit cube: from corner `start` along direction `dir`
 /// (both bit masks: bit 0 = x, bit 1 = y, bit 2 = z).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub(crate) struct CubeEdge {
+pub struct CubeEdge {
+    /// The corner it starts from.
     pub start: u8,
+    /// Its direction: the bits it adds to `start`.
     pub dir: u8,
 }
 
 /// The surface piece inside one tetrahedron for one sign pattern, oriented so its normal points
 /// from the inside (negative) vertices to the outside ones.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub(crate) enum Patch {
+pub enum Patch {
     /// All four vertices on one side.
     None,
     /// One vertex apart from the others.
@@ -28,13 +48,14 @@ pub(crate) enum Patch {
 }
 
 /// Corners (bit masks) of the 6 Kuhn tetrahedra and their 16 sign cases each.
-pub(crate) struct TetTable {
+pub struct TetTable {
     /// `cases[tet][inside_mask]`, bit `i` of the mask set when tet vertex `i` is inside.
     pub cases: [[Patch; 16]; 6],
 }
 
-fn corner(mask: u8) -> DVec3 {
-    DVec3::new((mask & 1) as f64, ((mask >> 1) & 1) as f64, ((mask >> 2) & 1) as f64)
+/// The unit cube's corner with bit mask `mask` (bit 0 = x, bit 1 = y, bit 2 = z).
+pub fn corner(mask: u8) -> DVec3 {
+    [(mask & 1) as f64, ((mask >> 1) & 1) as f64, ((mask >> 2) & 1) as f64]
 }
 
 fn edge(a: u8, b: u8) -> CubeEdge {
@@ -44,14 +65,14 @@ fn edge(a: u8, b: u8) -> CubeEdge {
 }
 
 fn midpoint(e: CubeEdge) -> DVec3 {
-    corner(e.start) + 0.5 * corner(e.dir)
+    add(corner(e.start), corner(e.dir).map(|c| 0.5 * c))
 }
 
 impl TetTable {
     /// Builds the table. Orientation is fixed geometrically at edge midpoints; it is the same
     /// wherever on its edges each surface vertex lies, since the patch always separates the
     /// inside vertices from the outside ones.
-    pub(crate) fn new() -> Self {
+    pub fn new() -> Self {
         let mut cases = [[Patch::None; 16]; 6];
         for (tet, verts) in Self::tets().iter().enumerate() {
             for (mask, case) in cases[tet].iter_mut().enumerate() {
@@ -59,9 +80,11 @@ impl TetTable {
                     (0..4).filter(|i| mask >> i & 1 == 1).map(|i| verts[i]).collect();
                 let outside: Vec<u8> =
                     (0..4).filter(|i| mask >> i & 1 == 0).map(|i| verts[i]).collect();
-                let centroid =
-                    |vs: &[u8]| vs.iter().map(|&v| corner(v)).sum::<DVec3>() / vs.len() as f64;
-                let towards_out = centroid(&outside) - centroid(&inside);
+                let centroid = |vs: &[u8]| {
+                    let sum = vs.iter().fold([0.0; 3], |s, &v| add(s, corner(v)));
+                    sum.map(|c| c / vs.len() as f64)
+                };
+                let towards_out = sub(centroid(&outside), centroid(&inside));
                 *case = match inside.len() {
                     0 | 4 => Patch::None,
                     1 | 3 => {
@@ -95,7 +118,7 @@ impl TetTable {
 
     /// The tetrahedra's corner masks, in the order of `cases`: one per ordering of the axes,
     /// walking from corner 0 to corner 7 along one axis at a time.
-    pub(crate) fn tets() -> [[u8; 4]; 6] {
+    pub fn tets() -> [[u8; 4]; 6] {
         let perms: [[u8; 3]; 6] =
             [[0, 1, 2], [0, 2, 1], [1, 0, 2], [1, 2, 0], [2, 0, 1], [2, 1, 0]];
         perms.map(|p| {
@@ -105,8 +128,16 @@ impl TetTable {
     }
 }
 
+fn cross(u: DVec3, w: DVec3) -> DVec3 {
+    [u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]]
+}
+
+fn dot(u: DVec3, w: DVec3) -> f64 {
+    u[0] * w[0] + u[1] * w[1] + u[2] * w[2]
+}
+
 fn faces(tri: &[DVec3; 3], dir: DVec3) -> bool {
-    (tri[1] - tri[0]).cross(tri[2] - tri[0]).dot(dir) > 0.0
+    dot(cross(sub(tri[1], tri[0]), sub(tri[2], tri[0])), dir) > 0.0
 }
 
 #[cfg(test)]
@@ -119,7 +150,7 @@ mod tests {
             .iter()
             .map(|t| {
                 let [a, b, c, d] = t.map(corner);
-                ((b - a).cross(c - a).dot(d - a) / 6.0).abs()
+                (dot(cross(sub(b, a), sub(c, a)), sub(d, a)) / 6.0).abs()
             })
             .sum();
         assert!((vol - 1.0).abs() < 1e-12);
@@ -137,9 +168,10 @@ mod tests {
                     }
                     (Patch::Quad(a), Patch::Quad(b)) => {
                         let n = |q: [CubeEdge; 4]| {
-                            (midpoint(q[1]) - midpoint(q[0])).cross(midpoint(q[2]) - midpoint(q[0]))
+                            let m = q.map(midpoint);
+                            cross(sub(m[1], m[0]), sub(m[2], m[0]))
                         };
-                        assert!(n(a).dot(n(b)) < 0.0);
+                        assert!(dot(n(a), n(b)) < 0.0);
                     }
                     other => panic!("mismatched cases {other:?}"),
                 }
