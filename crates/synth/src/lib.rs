@@ -76,6 +76,7 @@ mod tree_tube;
 mod truth;
 mod tube;
 mod union;
+mod voxelize;
 
 pub use bifurcation::{y_bifurcation, YParams};
 pub use binary_tree::{binary_tree, TreeParams};
@@ -89,3 +90,4 @@ pub use metrics::{
 pub use tree_tube::{BranchLocator, BranchPoint, TreeTube};
 pub use truth::Truth;
 pub use tube::Tube;
+pub use voxelize::{voxelize, LabelVolume, VoxelGrid};

@@ -7,7 +7,11 @@
 #![deny(missing_docs)]
 
 mod error;
+mod select;
+mod surface;
 mod volume;
 
 pub use error::VolumeError;
+pub use select::{Selection, Side, TOTALSEGMENTATOR};
+pub use surface::surface;
 pub use volume::{Endian, Frame, ScalarType, Segment, Volume, VoxelData};
