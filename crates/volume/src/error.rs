@@ -35,7 +35,9 @@ pub enum VolumeError {
         present: String,
     },
     /// A label name that is neither a segment of the file nor a known class name.
-    #[error("label `{name}`: not a segment of this file ({segments}) nor a TotalSegmentator class")]
+    #[error(
+        "label `{name}`: not a segment of this file ({segments}) nor a TotalSegmentator class"
+    )]
     UnknownLabel {
         /// The name asked for.
         name: String,
@@ -54,4 +56,150 @@ pub enum VolumeError {
     /// The surface is not a valid mesh (a bug in meshing, reported rather than panicking).
     #[error(transparent)]
     Mesh(#[from] lumen_mesh::MeshError),
+    /// The extension names no volume format (`.nii`, `.nii.gz`, `.nrrd`, `.nhdr`, `.mha`,
+    /// `.mhd`).
+    #[error(
+        "{}: unknown volume format (expected .nii, .nii.gz, .nrrd, .seg.nrrd, .nhdr, .mha or .mhd)",
+        path.display()
+    )]
+    UnknownFormat {
+        /// The file concerned.
+        path: PathBuf,
+    },
+    /// Something went wrong inside a file: `source` says what and where in it.
+    #[error("reading {}", path.display())]
+    File {
+        /// The file: a header, or the data file it names.
+        path: PathBuf,
+        /// What went wrong there.
+        #[source]
+        source: Box<VolumeError>,
+    },
+    /// A NRRD or MetaImage header line is malformed, or the header as a whole does not
+    /// describe a volume this crate reads (4-D data, a missing field, an unsupported type).
+    #[error("{format} header line {line}: {message}")]
+    Header {
+        /// `NRRD` or `MetaImage`.
+        format: &'static str,
+        /// 1-based line number (one past the last line when the header ends early).
+        line: u64,
+        /// What is wrong.
+        message: String,
+    },
+    /// A NIfTI header field holds a value that is invalid or not supported.
+    #[error("NIfTI field {field} (byte {offset}): {message}")]
+    NiftiField {
+        /// The field as the standard names it (`dim[4]`, `pixdim[2]`, `srow_x`, `datatype`).
+        field: String,
+        /// Its byte offset in the header.
+        offset: u64,
+        /// What is wrong.
+        message: String,
+    },
+    /// The header names a separate data file, but only the header's bytes were given
+    /// ([`read_volume_bytes`](crate::read_volume_bytes)); read it by path instead.
+    #[error("{format} header line {line}: the data is in a separate file `{file}`; read the header by its path")]
+    DetachedData {
+        /// `NRRD` or `MetaImage`.
+        format: &'static str,
+        /// 1-based line of the field naming the file.
+        line: u64,
+        /// The file as the header names it.
+        file: String,
+    },
+    /// The file ends before the bytes the header declares.
+    #[error(
+        "{what} needs {needed} bytes from byte {offset}, but the data ends {available} bytes on"
+    )]
+    Truncated {
+        /// What was being read (`NIfTI-1 header`, `voxel data`, ...).
+        what: String,
+        /// Byte offset where it starts (in the inflated stream for compressed data).
+        offset: u64,
+        /// Bytes it needs.
+        needed: u64,
+        /// Bytes there are from `offset` on.
+        available: u64,
+    },
+    /// The voxel count of these dimensions (times the values per voxel and their size)
+    /// overflows the integers that count it.
+    #[error("dimensions {dims:?}: the voxel count overflows")]
+    DimsOverflow {
+        /// The dimensions as declared, the values per voxel last where there are several.
+        dims: Vec<u64>,
+    },
+    /// The declared voxel data is larger than the reader's limit.
+    #[error(
+        "{declared} bytes of voxel data declared, more than the limit of {limit} bytes \
+         (ReadOptions::max_bytes, 4 GiB by default); raise the limit to read this file"
+    )]
+    TooLarge {
+        /// Bytes the header declares.
+        declared: u64,
+        /// The limit in force.
+        limit: u64,
+    },
+    /// Compressed data declares more bytes than deflate can produce from it (at most 1032
+    /// bytes per compressed byte): a corrupt or hostile header, refused before allocating.
+    #[error(
+        "{declared} bytes declared from {compressed} compressed bytes at byte {offset}: \
+         deflate inflates at most 1032 times"
+    )]
+    Implausible {
+        /// Bytes the header declares (voxel data plus any bytes skipped before it).
+        declared: u64,
+        /// Compressed bytes there are.
+        compressed: u64,
+        /// Where the compressed data starts in the file.
+        offset: u64,
+    },
+    /// Compressed data inflates past the size the header declares.
+    #[error("compressed data at byte {offset} inflates past the {declared} bytes declared")]
+    InflateOverrun {
+        /// Where the compressed data starts in the file.
+        offset: u64,
+        /// Bytes the header declares.
+        declared: u64,
+    },
+    /// Compressed data ends before the size the header declares.
+    #[error("compressed data at byte {offset} inflates to {inflated} bytes, short of the {declared} declared")]
+    InflateShort {
+        /// Where the compressed data starts in the file.
+        offset: u64,
+        /// Bytes the header declares.
+        declared: u64,
+        /// Bytes it gave.
+        inflated: u64,
+    },
+    /// Compressed data is not a valid gzip or zlib stream.
+    #[error(
+        "compressed data at byte {offset} is corrupt after {inflated} inflated bytes: {message}"
+    )]
+    InflateCorrupt {
+        /// Where the compressed data starts in the file.
+        offset: u64,
+        /// Bytes inflated before the fault.
+        inflated: u64,
+        /// The decoder's complaint.
+        message: String,
+    },
+    /// An ASCII-encoded voxel value cannot be read, or the values run out.
+    #[error("ASCII voxel value {index} (byte {offset}): {message}")]
+    Ascii {
+        /// 0-based index of the value.
+        index: u64,
+        /// Byte offset of the value, or of the end of the data when values run out.
+        offset: u64,
+        /// What is wrong.
+        message: String,
+    },
+    /// The volume cannot be written to this format (more than one value per voxel, or
+    /// dimensions past the format's integers).
+    #[error("cannot write {}: {reason}", path.display())]
+    CannotWrite {
+        /// The file that was to be written.
+        path: PathBuf,
+        /// Why not.
+        reason: String,
+    },
 }

@@ -86,6 +86,8 @@ pub struct VoxelData {
     endian: Endian,
     components: usize,
     voxels: usize,
+    /// `(slope, intercept)` applied to every decoded value (NIfTI's scl_slope, scl_inter).
+    scaling: Option<(f64, f64)>,
 }
 
 impl VoxelData {
@@ -107,7 +109,19 @@ impl VoxelData {
             .and_then(|n| n.checked_add(offset))
             .expect("the voxel count fits in memory");
         assert!(need <= bytes.len(), "{need} bytes of voxels, {} available", bytes.len());
-        Self { bytes, offset, scalar, endian, components, voxels }
+        Self { bytes, offset, scalar, endian, components, voxels, scaling: None }
+    }
+
+    /// The same values, decoded as `value * slope + intercept` (NIfTI's `scl_slope` and
+    /// `scl_inter`); the stored bytes are unchanged.
+    pub fn with_scaling(mut self, slope: f64, intercept: f64) -> Self {
+        self.scaling = Some((slope, intercept));
+        self
+    }
+
+    /// The `(slope, intercept)` that [`decode`](Self::decode) applies, if any.
+    pub fn scaling(&self) -> Option<(f64, f64)> {
+        self.scaling
     }
 
     /// Values in memory, native order, as for a volume built in memory.
@@ -148,7 +162,8 @@ impl VoxelData {
         &self.bytes[self.offset..self.offset + len]
     }
 
-    /// Decodes component `component` of the `out.len()` voxels from voxel `start` on.
+    /// Decodes component `component` of the `out.len()` voxels from voxel `start` on, scaled
+    /// when [`scaling`](Self::scaling) is set.
     ///
     /// # Panics
     /// If the run goes past the last voxel or `component` is out of range.
@@ -180,6 +195,11 @@ impl VoxelData {
             ScalarType::I64 => run!(i64, 8),
             ScalarType::F32 => run!(f32, 4),
             ScalarType::F64 => run!(f64, 8),
+        }
+        if let Some((slope, intercept)) = self.scaling {
+            for o in out.iter_mut() {
+                *o = *o * slope + intercept;
+            }
         }
     }
 }
