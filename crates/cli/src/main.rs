@@ -6,6 +6,7 @@ use clap::{Parser, Subcommand};
 
 mod cmd;
 mod exit;
+mod input;
 mod progress;
 mod render;
 
@@ -19,8 +20,12 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Extract the centerline of a tubular mesh (PLY, STL, OBJ, VTK, VTP).
+    /// Extract the centerline of a tubular mesh (PLY, STL, OBJ, VTK, VTP) or of a label of a
+    /// segmentation volume (NIfTI, NRRD, MetaImage).
     Extract(cmd::extract::Args),
+    /// Write the surface of a segmentation volume's label (NIfTI, NRRD, MetaImage): closed,
+    /// manifold, outward, in world millimetres.
+    Surface(cmd::surface::Args),
     /// Describe a mesh: counts, boundary loops, components, non-manifold edges, bounding box.
     Info(cmd::info::Args),
     /// List what is wrong with a mesh: non-manifold, degenerate, duplicated and flipped
@@ -48,6 +53,7 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Extract(args) => cmd::extract::run(args),
+        Command::Surface(args) => cmd::surface::run(args),
         Command::Info(args) => cmd::info::run(args),
         Command::Check(args) => match cmd::check::run(args) {
             Ok(true) => Ok(()),

@@ -3,7 +3,7 @@
 
 use glam::DVec3;
 use lumen_centerline::{extract, extract_tree, CenterlineTree, Method, Options};
-use lumen_test_fixtures::real_file as real;
+use lumen_test_fixtures::{nearest_on, point_triangle_distance, real_file as real};
 
 #[test]
 fn open_descending_colon_extracts_with_both_methods() {
@@ -46,7 +46,10 @@ fn descending_colon_centerline_stays_inside_away_from_the_wall() {
         if i != 0 && i != last {
             assert!(inside.contains(p), "point {i} {p:?} is outside");
         }
-        let wall = tri.iter().map(|t| point_triangle_distance(p, t)).fold(f64::INFINITY, f64::min);
+        let wall = tri
+            .iter()
+            .map(|t| point_triangle_distance(p.to_array(), &t.map(|q| q.to_array())))
+            .fold(f64::INFINITY, f64::min);
         let local = cl.section_radii[i];
         assert!(wall >= 0.25 * local, "point {i}: {wall} from the wall, local radius {local}");
     }
@@ -102,36 +105,6 @@ fn ray_hits(o: DVec3, d: DVec3, t: &[DVec3; 3]) -> bool {
     let q = s.cross(e1);
     let v = d.dot(q) / det;
     u >= 0.0 && v >= 0.0 && u + v <= 1.0 && e2.dot(q) / det > 0.0
-}
-
-/// Distance from `p` to triangle `t` (Ericson, Real-Time Collision Detection, 5.1.5).
-fn point_triangle_distance(p: DVec3, t: &[DVec3; 3]) -> f64 {
-    let [a, b, c] = *t;
-    let (ab, ac, ap) = (b - a, c - a, p - a);
-    let (d1, d2) = (ab.dot(ap), ac.dot(ap));
-    let closest = if d1 <= 0.0 && d2 <= 0.0 {
-        a
-    } else {
-        let (bp, cp) = (p - b, p - c);
-        let (d3, d4) = (ab.dot(bp), ac.dot(bp));
-        let (d5, d6) = (ab.dot(cp), ac.dot(cp));
-        let (vc, vb, va) = (d1 * d4 - d3 * d2, d5 * d2 - d1 * d6, d3 * d6 - d5 * d4);
-        if d3 >= 0.0 && d4 <= d3 {
-            b
-        } else if d6 >= 0.0 && d5 <= d6 {
-            c
-        } else if vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0 {
-            a + ab * (d1 / (d1 - d3))
-        } else if vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0 {
-            a + ac * (d2 / (d2 - d6))
-        } else if va <= 0.0 && (d4 - d3) >= 0.0 && (d5 - d6) >= 0.0 {
-            b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6)))
-        } else {
-            let denom = 1.0 / (va + vb + vc);
-            a + ab * (vb * denom) + ac * (vc * denom)
-        }
-    };
-    p.distance(closest)
 }
 
 /// The authors' midline of a GCA surface, `None` where the file is absent; a file that is
@@ -200,11 +173,11 @@ fn closed_intestines_run_between_the_midlines_ends() {
 /// The fraction of `reference`'s length within half the local section radius of `line`
 /// (the radius interpolated along the nearest segment).
 fn coverage(reference: &[DVec3], line: &[(DVec3, f64)]) -> f64 {
-    let lines = [line.to_vec()];
+    let lines = [line.iter().map(|&(p, r)| (p.to_array(), r)).collect::<Vec<_>>()];
     let (mut near, mut total) = (0.0, 0.0);
     for w in reference.windows(2) {
         let (p, weight) = ((w[0] + w[1]) / 2.0, w[0].distance(w[1]));
-        let (d, r, _) = nearest_on(&lines, p);
+        let (d, r, _) = nearest_on(&lines, p.to_array());
         total += weight;
         if d <= 0.5 * r {
             near += weight;
@@ -266,14 +239,10 @@ fn aorta_bifurcation_follows_vmtks_centerline() {
     let vmtk = real("reference_centerlines/vmtk_aorta-centerline.vtp").map(|path| {
         let vmtk = lumen_io::read_polydata(&path).unwrap();
         let radius = &vmtk.point_array("MaximumInscribedSphereRadius").unwrap().values;
-        let lines: Vec<Vec<(DVec3, f64)>> = vmtk
+        let lines: Vec<Vec<([f64; 3], f64)>> = vmtk
             .lines
             .iter()
-            .map(|l| {
-                l.iter()
-                    .map(|&i| (DVec3::from(vmtk.points[i as usize]), radius[i as usize]))
-                    .collect()
-            })
+            .map(|l| l.iter().map(|&i| (vmtk.points[i as usize], radius[i as usize])).collect())
             .collect();
         assert_eq!(lines.len(), 2);
         lines
@@ -285,12 +254,15 @@ fn aorta_bifurcation_follows_vmtks_centerline() {
         assert_eq!((tree.len(), tree.junctions.len()), (3, 1), "{name}");
         check_tree(&mesh, &tree);
         let Some(lines) = &vmtk else { continue };
-        let ends: Vec<(DVec3, f64)> =
-            lines.iter().flat_map(|l| [l[0], *l.last().unwrap()]).collect();
+        let ends: Vec<(DVec3, f64)> = lines
+            .iter()
+            .flat_map(|l| [l[0], *l.last().unwrap()])
+            .map(|(e, r)| (DVec3::from(e), r))
+            .collect();
         let junction = DVec3::from(tree.junctions[0].point);
         let (mut sum, mut count) = (0.0, 0);
         for p in tree.branches.iter().flat_map(|b| b.points.iter()).map(|&p| DVec3::from(p)) {
-            let (d, r, beyond) = nearest_on(lines, p);
+            let (d, r, beyond) = nearest_on(lines, p.to_array());
             let near_end = ends.iter().any(|&(e, re)| p.distance(e) < re);
             if beyond || near_end || p.distance(junction) < 2.0 * r {
                 continue;
@@ -301,26 +273,6 @@ fn aorta_bifurcation_follows_vmtks_centerline() {
         let mean = sum / count as f64;
         assert!(count > 20 && mean <= 0.10, "{name}: mean {mean} of VMTK's radius over {count}");
     }
-}
-
-/// Distance from `p` to the nearest of `lines`, the radius there, and whether that nearest
-/// point is a line's end (`p` lies beyond it).
-fn nearest_on(lines: &[Vec<(DVec3, f64)>], p: DVec3) -> (f64, f64, bool) {
-    let mut best = (f64::INFINITY, 0.0, false);
-    for line in lines {
-        for (i, w) in line.windows(2).enumerate() {
-            let ((a, ra), (b, rb)) = (w[0], w[1]);
-            let ab = b - a;
-            let t = (p - a).dot(ab) / ab.length_squared().max(f64::MIN_POSITIVE);
-            let beyond = (i == 0 && t < 0.0) || (i + 2 == line.len() && t > 1.0);
-            let t = t.clamp(0.0, 1.0);
-            let d = p.distance(a + ab * t);
-            if d < best.0 {
-                best = (d, ra + (rb - ra) * t, beyond);
-            }
-        }
-    }
-    best
 }
 
 /// A batch over the whole folder: every file extracted and reported.

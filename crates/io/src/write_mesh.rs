@@ -1,4 +1,5 @@
-//! Mesh writers: PLY (binary either byte order, or ASCII), STL (binary or ASCII) and OBJ.
+//! Mesh writers: PLY (binary either byte order, or ASCII), STL (binary or ASCII), OBJ and
+//! VTK XML PolyData (appended raw binary).
 
 use std::io::{self, Write};
 use std::path::Path;
@@ -25,17 +26,21 @@ pub enum MeshEncoding {
     StlAscii,
     /// Wavefront OBJ with `v` and `f` lines only.
     Obj,
+    /// VTK XML PolyData (`.vtp`): float points and triangle polys, appended raw binary with
+    /// 64-bit block headers, as VTK 9 and ParaView write it.
+    Vtp,
 }
 
 impl MeshEncoding {
     /// The encoding [`write_mesh`] uses for a format: binary where there is a choice;
-    /// `None` for the VTK formats, which are read only.
+    /// `None` for legacy VTK, which is read only.
     pub fn for_format(format: Format) -> Option<Self> {
         match format {
             Format::Ply => Some(Self::PlyBinaryLittleEndian),
             Format::Stl => Some(Self::StlBinary),
             Format::Obj => Some(Self::Obj),
-            Format::Vtk | Format::Vtp => None,
+            Format::Vtp => Some(Self::Vtp),
+            Format::Vtk => None,
         }
     }
 }
@@ -61,7 +66,53 @@ pub fn write_mesh_to(w: &mut dyn Write, encoding: MeshEncoding, mesh: &Mesh) -> 
         MeshEncoding::StlBinary => stl_binary(w, mesh),
         MeshEncoding::StlAscii => stl_ascii(w, mesh),
         MeshEncoding::Obj => obj(w, mesh),
+        MeshEncoding::Vtp => vtp(w, mesh),
     }
+}
+
+fn vtp(w: &mut dyn Write, mesh: &Mesh) -> io::Result<()> {
+    let (n, t) = (mesh.positions.len() as u64, mesh.triangles.len() as u64);
+    // Three blocks, each a u64 byte count then its bytes: points, connectivity, offsets.
+    let (points, connectivity, offsets) = (12 * n, 12 * t, 8 * t);
+    let at = [0, 8 + points, 16 + points + connectivity];
+    write!(
+        w,
+        "<?xml version=\"1.0\"?>\n\
+<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n\
+  <PolyData>\n\
+    <Piece NumberOfPoints=\"{n}\" NumberOfVerts=\"0\" NumberOfLines=\"0\" NumberOfStrips=\"0\" NumberOfPolys=\"{t}\">\n\
+      <Points>\n\
+        <DataArray type=\"Float32\" Name=\"Points\" NumberOfComponents=\"3\" format=\"appended\" offset=\"{}\"/>\n\
+      </Points>\n\
+      <Polys>\n\
+        <DataArray type=\"Int32\" Name=\"connectivity\" format=\"appended\" offset=\"{}\"/>\n\
+        <DataArray type=\"Int64\" Name=\"offsets\" format=\"appended\" offset=\"{}\"/>\n\
+      </Polys>\n\
+    </Piece>\n\
+  </PolyData>\n\
+  <AppendedData encoding=\"raw\">\n_",
+        at[0], at[1], at[2]
+    )?;
+    w.write_all(&points.to_le_bytes())?;
+    let mut buf = Vec::with_capacity(CHUNK * 12);
+    for chunk in mesh.positions.chunks(CHUNK) {
+        buf.clear();
+        buf.extend(chunk.iter().flatten().flat_map(|c| c.to_le_bytes()));
+        w.write_all(&buf)?;
+    }
+    w.write_all(&connectivity.to_le_bytes())?;
+    for chunk in mesh.triangles.chunks(CHUNK) {
+        buf.clear();
+        buf.extend(chunk.iter().flatten().flat_map(|v| v.to_le_bytes()));
+        w.write_all(&buf)?;
+    }
+    w.write_all(&offsets.to_le_bytes())?;
+    for start in (0..t).step_by(CHUNK) {
+        buf.clear();
+        buf.extend((start..(start + CHUNK as u64).min(t)).flat_map(|f| (3 * f + 3).to_le_bytes()));
+        w.write_all(&buf)?;
+    }
+    w.write_all(b"\n  </AppendedData>\n</VTKFile>\n")
 }
 
 fn ply_header(w: &mut dyn Write, mesh: &Mesh, format: &str) -> io::Result<()> {

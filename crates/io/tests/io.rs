@@ -194,6 +194,7 @@ fn round_trip_every_encoding() {
         (MeshEncoding::PlyBinaryBigEndian, Format::Ply),
         (MeshEncoding::PlyAscii, Format::Ply),
         (MeshEncoding::Obj, Format::Obj),
+        (MeshEncoding::Vtp, Format::Vtp),
     ] {
         let back = read_mesh_bytes(&encode(&mesh, encoding), format).unwrap();
         assert_eq!(back, mesh, "{encoding:?}");
@@ -211,7 +212,7 @@ fn round_trip_every_encoding() {
 fn round_trip_through_files() {
     let dir = scratch("files");
     let mesh = tube(10, 4);
-    for name in ["m.ply", "m.PLY", "m.stl", "m.obj"] {
+    for name in ["m.ply", "m.PLY", "m.stl", "m.obj", "m.vtp"] {
         let path = dir.join(name);
         write_mesh(&path, &mesh).unwrap();
         let back = read_mesh(&path).unwrap();
@@ -247,6 +248,7 @@ proptest! {
             (MeshEncoding::PlyBinaryBigEndian, Format::Ply),
             (MeshEncoding::PlyAscii, Format::Ply),
             (MeshEncoding::Obj, Format::Obj),
+            (MeshEncoding::Vtp, Format::Vtp),
         ] {
             prop_assert_eq!(&read_mesh_bytes(&encode(&mesh, encoding), format).unwrap(), &mesh);
         }

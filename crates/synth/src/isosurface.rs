@@ -15,9 +15,9 @@ use glam::{DQuat, DVec3};
 use rayon::prelude::*;
 
 use crate::implicit::Implicit;
-use lumen_mesh::marching_tets::{CubeEdge, Patch, TetTable};
 use crate::rng::SplitMix64;
 use crate::SynthError;
+use lumen_mesh::marching_tets::{CubeEdge, Patch, TetTable};
 
 /// Cells per block edge.
 const B: i32 = 8;

@@ -45,10 +45,14 @@ pub struct LabelVolume {
 /// Most voxels a phantom may have (2 GiB of labels).
 const MAX_VOXELS: usize = 1 << 31;
 
-/// The solid of the tube round `truth` (a voxel is inside when its centre is nearer the
-/// truth than the radius there and projects strictly between its ends: flat ends, cut at the
-/// end planes) on `grid`, which covers it with two voxels to spare.
-pub fn voxelize(truth: &Truth, grid: &VoxelGrid) -> Result<LabelVolume, SynthError> {
+/// The solid of the tubes round `truths` (the branches of a tree, or one tube): a voxel is
+/// inside when its centre is nearer a truth than the radius there and projects strictly
+/// between its ends (flat ends, cut at the end planes); on `grid`, which covers them with two
+/// voxels to spare.
+///
+/// # Panics
+/// If `truths` is empty or a truth has fewer than two points.
+pub fn voxelize(truths: &[Truth], grid: &VoxelGrid) -> Result<LabelVolume, SynthError> {
     let invalid = |name: &'static str, value: f64, reason: &'static str| {
         Err(SynthError::InvalidParameter { name, value, reason })
     };
@@ -61,7 +65,8 @@ pub fn voxelize(truth: &Truth, grid: &VoxelGrid) -> Result<LabelVolume, SynthErr
     if grid.label == 0 || grid.label as usize + grid.distractors > 255 {
         return invalid("label", grid.label as f64, "the label and distractors' must be 1-255");
     }
-    let r_max = truth.radii.iter().copied().fold(0.0, f64::max);
+    assert!(!truths.is_empty(), "a phantom needs a tube");
+    let r_max = truths.iter().flat_map(|t| t.radii.iter()).copied().fold(0.0, f64::max);
     let axes = rotation(grid.oblique_degrees.to_radians());
     // The tube's box in grid coordinates (axes rotated, not yet scaled).
     let gap = 2.0 * grid.spacing.iter().copied().fold(0.0, f64::max);
@@ -70,7 +75,7 @@ pub fn voxelize(truth: &Truth, grid: &VoxelGrid) -> Result<LabelVolume, SynthErr
     let room = if grid.distractors > 0 { 2.0 * (ball + gap) } else { 0.0 };
     let margin = r_max + gap + room;
     let (mut lo, mut hi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
-    for p in &truth.points {
+    for p in truths.iter().flat_map(|t| t.points.iter()) {
         for (a, axis) in axes.iter().enumerate() {
             let c = dot(*axis, *p);
             lo[a] = lo[a].min(c - margin);
@@ -97,21 +102,27 @@ pub fn voxelize(truth: &Truth, grid: &VoxelGrid) -> Result<LabelVolume, SynthErr
         [0, 1, 2].map(|r| m[r][0] * ijk[0] + m[r][1] * ijk[1] + m[r][2] * ijk[2] + m[r][3])
     };
 
-    let index = PolylineIndex::new(&truth.points);
-    let near = Near::new(&truth.points, r_max);
-    let last = truth.points.len() - 2;
+    let tubes: Vec<(&Truth, PolylineIndex, Near)> = truths
+        .iter()
+        .map(|t| (t, PolylineIndex::new(&t.points), Near::new(&t.points, r_max)))
+        .collect();
+    let inside = |p: [f64; 3]| {
+        tubes.iter().any(|(truth, index, near)| {
+            if !near.contains(p) {
+                return false;
+            }
+            let q = index.project(&p);
+            let last = truth.points.len() - 2;
+            let beyond = (q.seg == 0 && q.u <= 0.0) || (q.seg == last && q.u >= 1.0);
+            let r = truth.radii[q.seg] * (1.0 - q.u) + truth.radii[q.seg + 1] * q.u;
+            !beyond && q.dist < r
+        })
+    };
     let mut labels = vec![0u8; count];
     labels.par_chunks_mut(dims[0] * dims[1]).enumerate().for_each(|(k, plane)| {
         for j in 0..dims[1] {
             for i in 0..dims[0] {
-                let p = world([i as f64, j as f64, k as f64]);
-                if !near.contains(p) {
-                    continue;
-                }
-                let q = index.project(&p);
-                let beyond = (q.seg == 0 && q.u <= 0.0) || (q.seg == last && q.u >= 1.0);
-                let r = truth.radii[q.seg] * (1.0 - q.u) + truth.radii[q.seg + 1] * q.u;
-                if !beyond && q.dist < r {
+                if inside(world([i as f64, j as f64, k as f64])) {
                     plane[j * dims[0] + i] = grid.label;
                 }
             }
@@ -124,7 +135,8 @@ pub fn voxelize(truth: &Truth, grid: &VoxelGrid) -> Result<LabelVolume, SynthErr
         let placed = (0..1000).find_map(|_| {
             let ijk = [0, 1, 2].map(|a| rng.next_f64() * (dims[a] - 1) as f64);
             let c = world(ijk);
-            let clear = index.project(&c).dist > r_max + ball + gap;
+            let clear =
+                tubes.iter().all(|(_, index, _)| index.project(&c).dist > r_max + ball + gap);
             let inside_grid = (0..3).all(|a| {
                 let reach = ball / grid.spacing[a] + 1.0;
                 ijk[a] > reach && ijk[a] + reach < (dims[a] - 1) as f64
@@ -223,7 +235,7 @@ mod tests {
         let points: Vec<[f64; 3]> = (0..=200).map(|i| [1.0, 2.0, i as f64 * 0.1]).collect();
         let truth = Truth::from_points(points, vec![3.0; 201]);
         let grid = VoxelGrid { oblique_degrees: 30.0, distractors: 2, ..VoxelGrid::default() };
-        let v = voxelize(&truth, &grid).unwrap();
+        let v = voxelize(&[truth], &grid).unwrap();
         let voxel = 0.5f64.powi(3);
         let tube = v.labels.iter().filter(|&&l| l == 1).count() as f64 * voxel;
         let cylinder = std::f64::consts::PI * 9.0 * 20.0;

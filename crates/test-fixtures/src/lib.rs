@@ -9,6 +9,9 @@
 //! sets it) an absent file fails the test instead. A file that is present but unreadable is
 //! never a skip: [`midline`] returns an error that the test turns into a failure.
 //!
+//! [`SurfaceDistance`] and [`voxelize_surface`] are slow, obvious geometry to check meshes
+//! and volumes against.
+//!
 //! ```no_run
 //! let Some(path) = lumen_test_fixtures::real_file("gmsh_cerebral_tree.ply") else { return };
 //! let midline = lumen_test_fixtures::real_file("reference_centerlines/x.jsn")
@@ -18,8 +21,10 @@
 
 #![deny(missing_docs)]
 
+mod geometry;
 mod midline;
 mod real;
 
+pub use geometry::{nearest_on, point_triangle_distance, voxelize_surface, SurfaceDistance};
 pub use midline::{midline, parse_midline};
 pub use real::{real_data_dir, real_data_required, real_file, skip};

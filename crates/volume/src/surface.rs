@@ -16,7 +16,7 @@ use lumen_mesh::Mesh;
 use rayon::prelude::*;
 
 use crate::select::{Selection, Side};
-use crate::{Volume, VolumeError};
+use crate::{ScalarType, Volume, VolumeError};
 
 /// Grid planes per slab: enough slabs for the threads to share, few enough that the planes
 /// one slab recomputes at its edges cost little.
@@ -61,11 +61,14 @@ pub fn surface(volume: &Volume, selection: &Selection) -> Result<Mesh, VolumeErr
     if nv > u32::MAX as usize || nt > (u32::MAX / 3) as usize {
         return Err(VolumeError::TooManyVertices { vertices: nv as u64 });
     }
-    let plane = 8 * (n[0] * n[1]) as u64;
+    let (row, plane) = (8 * n[0] as u64, 8 * (n[0] * n[1]) as u64);
     let resolve = |key: u64| -> u32 {
-        let s = (key / plane) as usize / SLAB;
-        let i = outs[s].keys.binary_search(&key).expect("every crossed edge has its vertex");
-        (start[s] + i) as u32
+        let z = (key / plane) as usize;
+        let (s, r) = (z / SLAB, (z % SLAB) * n[1] + (key % plane / row) as usize);
+        let o = &outs[s];
+        let within = &o.keys[o.rows[r] as usize..o.rows[r + 1] as usize];
+        let i = within.binary_search(&key).expect("every crossed edge has its vertex");
+        (start[s] + o.rows[r] as usize + i) as u32
     };
     let triangles: Vec<[u32; 3]> =
         outs.par_iter().flat_map_iter(|o| o.triangles.iter().map(|t| t.map(resolve))).collect();
@@ -90,6 +93,8 @@ impl Grid {
 /// One slab's vertices (keys ascending, with their positions) and triangles (by key).
 struct SlabOut {
     keys: Vec<u64>,
+    /// Where each grid row's keys start (plane by plane, then one past the last).
+    rows: Vec<u32>,
     positions: Vec<[f32; 3]>,
     triangles: Vec<[u64; 3]>,
 }
@@ -107,7 +112,12 @@ fn slab(
 ) -> SlabOut {
     let [nx, ny, nz] = grid.n;
     let mut field = Field::new(sampler, grid);
-    let mut out = SlabOut { keys: Vec::new(), positions: Vec::new(), triangles: Vec::new() };
+    let mut out = SlabOut {
+        keys: Vec::new(),
+        rows: Vec::new(),
+        positions: Vec::new(),
+        triangles: Vec::new(),
+    };
     let m = &sampler.volume.index_to_world;
     let world = |p: [f64; 3]| -> [f32; 3] {
         let q = [0, 1, 2].map(|a| p[a] + grid.origin[a] as f64);
@@ -115,17 +125,29 @@ fn slab(
     };
     let mut below = field.plane(a as i64);
     for z in a..b {
-        let above = if z + 1 < nz { field.plane(z as i64 + 1) } else { vec![1.0; nx * ny] };
-        let value = |x: usize, y: usize, dz: usize| {
-            if dz == 0 {
-                below[y * nx + x]
-            } else {
-                above[y * nx + x]
-            }
+        let above = if z + 1 < nz {
+            field.plane(z as i64 + 1)
+        } else {
+            Plane { values: vec![1.0; nx * ny], spans: vec![(nx, 0); ny] }
+        };
+        let planes = [&below, &above];
+        let value = |x: usize, y: usize, dz: usize| planes[dz].values[y * nx + x];
+        // Where rows y and y + 1 of both planes hold an inside vertex, widened by one: no
+        // edge or cube elsewhere in the row crosses the surface.
+        let reach = |y: usize| {
+            let rows = [(0, y), (1, y), (0, y + 1), (1, y + 1)];
+            let (first, end) = rows
+                .iter()
+                .filter(|&&(_, r)| r < ny)
+                .map(|&(dz, r)| planes[dz].spans[r])
+                .fold((nx, 0), |(f, e), (f2, e2)| (f.min(f2), e.max(e2)));
+            (first.saturating_sub(1), end.min(nx))
         };
         // Vertices, in key order.
         for y in 0..ny {
-            for x in 0..nx {
+            out.rows.push(out.keys.len() as u32);
+            let (first, end) = reach(y);
+            for x in first..end {
                 let f0 = value(x, y, 0);
                 for dir in 1u8..8 {
                     let (dx, dy, dz) =
@@ -151,12 +173,11 @@ fn slab(
         // Triangles of the cubes between planes z and z + 1.
         if z + 1 < nz {
             for y in 0..ny - 1 {
-                for x in 0..nx - 1 {
-                    let mut corners = [0.0f32; 8];
+                let (first, end) = reach(y);
+                for x in first..end.min(nx - 1) {
                     let mut inside = 0u8;
-                    for (c, v) in corners.iter_mut().enumerate() {
-                        *v = value(x + (c & 1), y + (c >> 1 & 1), c >> 2);
-                        inside |= u8::from(*v < 0.0) << c;
+                    for c in 0..8 {
+                        inside |= u8::from(value(x + (c & 1), y + (c >> 1 & 1), c >> 2) < 0.0) << c;
                     }
                     if inside == 0 || inside == 0xff {
                         continue;
@@ -186,7 +207,38 @@ fn slab(
         }
         below = above;
     }
+    out.rows.push(out.keys.len() as u32);
     out
+}
+
+/// One grid plane's field values and, per row, the half-open range of x holding its inside
+/// vertices (empty: `(n, 0)`).
+struct Plane {
+    values: Vec<f32>,
+    spans: Vec<(usize, usize)>,
+}
+
+impl Plane {
+    /// `values`, whose inside lies within `candidates` (per row).
+    fn new(values: Vec<f32>, candidates: &[(usize, usize)], nx: usize) -> Self {
+        let spans = candidates
+            .iter()
+            .enumerate()
+            .map(|(y, &(first, end))| {
+                let row = &values[y * nx + first.min(end)..y * nx + end];
+                match row.iter().position(|&v| v < 0.0) {
+                    None => (nx, 0),
+                    Some(i) => {
+                        let last = row.len()
+                            - 1
+                            - row.iter().rev().position(|&v| v < 0.0).expect("found one");
+                        (first + i, first + last + 1)
+                    }
+                }
+            })
+            .collect();
+        Self { values, spans }
+    }
 }
 
 /// The field on the grid's planes, negative inside.
@@ -195,39 +247,67 @@ struct Field<'a> {
     grid: &'a Grid,
     /// Label mode: the 3 x 3 in-plane sums of the indicator of the last volume planes asked
     /// for, with their plane index (each is needed by three consecutive grid planes).
-    sums: Vec<(i64, Vec<f32>)>,
-    row: Vec<f32>,
-    decoded: Vec<f64>,
+    sums: Vec<(i64, Spanned)>,
+    scratch: Scratch,
+}
+
+/// A plane of values, rows of `width`, with each row's half-open range of x outside which
+/// its values are zero (empty: `(width, 0)`): work on a plane follows the selection's
+/// cross-section, not the box's.
+struct Spanned {
+    values: Vec<f32>,
+    spans: Vec<(usize, usize)>,
+}
+
+/// The union of two ranges (either may be empty).
+fn union(a: (usize, usize), b: (usize, usize)) -> (usize, usize) {
+    match (a.0 < a.1, b.0 < b.1) {
+        (false, _) => b,
+        (_, false) => a,
+        _ => (a.0.min(b.0), a.1.max(b.1)),
+    }
 }
 
 impl<'a> Field<'a> {
     fn new(sampler: &'a Sampler<'a>, grid: &'a Grid) -> Self {
-        Self { sampler, grid, sums: Vec::new(), row: Vec::new(), decoded: Vec::new() }
+        Self { sampler, grid, sums: Vec::new(), scratch: Scratch::default() }
     }
 
     /// Grid plane `z`: `n[0] * n[1]` values, x fastest.
-    fn plane(&mut self, z: i64) -> Vec<f32> {
+    fn plane(&mut self, z: i64) -> Plane {
         let [nx, ny, _] = self.grid.n;
         let k = self.grid.origin[2] + z;
         if !self.sampler.blurred() {
-            let mut plane = vec![1.0f32; nx * ny];
-            self.samples(k, 0, &mut plane);
-            return plane;
+            let mut values = vec![1.0f32; nx * ny];
+            self.samples(k, 0, &mut values);
+            let spans = vec![(0, nx); ny];
+            return Plane::new(values, &spans, nx);
         }
         let mut total = vec![0.0f32; nx * ny];
+        let mut spans = vec![(nx, 0); ny];
         for dk in -1..=1 {
             let sums = self.in_plane_sums(k + dk);
-            for (t, s) in total.iter_mut().zip(sums) {
-                *t += s;
+            for (y, span) in spans.iter_mut().enumerate() {
+                let (first, end) = sums.spans[y];
+                let row = y * nx;
+                for x in first..end {
+                    total[row + x] += sums.values[row + x];
+                }
+                *span = union(*span, (first, end));
             }
         }
-        total.iter_mut().for_each(|t| *t = 0.5 - *t / 27.0);
-        total
+        let mut values = vec![0.5f32; nx * ny];
+        for (y, &(first, end)) in spans.iter().enumerate() {
+            for x in y * nx + first..y * nx + end {
+                values[x] = 0.5 - total[x] / 27.0;
+            }
+        }
+        Plane::new(values, &spans, nx)
     }
 
     /// The indicator of volume plane `k` summed over each grid vertex's 3 x 3 neighbours in
     /// the plane (cached: three grid planes in a row ask for it).
-    fn in_plane_sums(&mut self, k: i64) -> &[f32] {
+    fn in_plane_sums(&mut self, k: i64) -> &Spanned {
         if let Some(i) = self.sums.iter().position(|(kk, _)| *kk == k) {
             return &self.sums[i].1;
         }
@@ -235,19 +315,26 @@ impl<'a> Field<'a> {
         let (wx, wy) = (nx + 2, ny + 2);
         let mut indicator = vec![0.0f32; wx * wy];
         self.samples(k, 1, &mut indicator);
+        // Sums along x of each widened row, where its indicator reaches.
         let mut rows = vec![0.0f32; nx * wy];
-        for y in 0..wy {
+        let mut row_spans = vec![(nx, 0); wy];
+        for (y, span) in row_spans.iter_mut().enumerate() {
             let r = &indicator[y * wx..(y + 1) * wx];
-            for x in 0..nx {
+            let Some(first) = r.iter().position(|&v| v != 0.0) else { continue };
+            let last = wx - 1 - r.iter().rev().position(|&v| v != 0.0).expect("found one");
+            *span = (first.saturating_sub(2), (last + 1).min(nx));
+            for x in span.0..span.1 {
                 rows[y * nx + x] = r[x] + r[x + 1] + r[x + 2];
             }
         }
-        let mut sums = vec![0.0f32; nx * ny];
+        let mut sums = Spanned { values: vec![0.0f32; nx * ny], spans: vec![(nx, 0); ny] };
         for y in 0..ny {
-            for x in 0..nx {
-                sums[y * nx + x] =
+            let span = union(union(row_spans[y], row_spans[y + 1]), row_spans[y + 2]);
+            for x in span.0..span.1 {
+                sums.values[y * nx + x] =
                     rows[y * nx + x] + rows[(y + 1) * nx + x] + rows[(y + 2) * nx + x];
             }
+            sums.spans[y] = span;
         }
         if self.sums.len() == 3 {
             self.sums.remove(0);
@@ -276,12 +363,35 @@ impl<'a> Field<'a> {
             if j < 0 || j >= dims[1] as i64 {
                 continue;
             }
-            self.row.resize((hi - lo) as usize, 0.0);
-            self.sampler.row(j as usize, k as usize, lo as usize, &mut self.decoded, &mut self.row);
             let at = y * width + (lo - i0) as usize;
-            out[at..at + self.row.len()].copy_from_slice(&self.row);
+            let (j, k) = (j as usize, k as usize);
+            if self.sampler.blurred() {
+                // An indicator: zeros where the row selects nothing.
+                let len = (hi - lo) as usize;
+                let Some((first, last)) =
+                    self.sampler.row_span(j, k, lo as usize, len, &mut self.scratch)
+                else {
+                    continue;
+                };
+                let row = &mut self.scratch.row;
+                row.resize(last + 1 - first, 0.0);
+                self.sampler.row(j, k, lo as usize + first, &mut self.scratch.decoded, row);
+                out[at + first..at + last + 1].copy_from_slice(row);
+            } else {
+                let row = &mut self.scratch.row;
+                row.resize((hi - lo) as usize, 0.0);
+                self.sampler.row(j, k, lo as usize, &mut self.scratch.decoded, row);
+                out[at..at + row.len()].copy_from_slice(row);
+            }
         }
     }
+}
+
+/// Row buffers, reused.
+#[derive(Default)]
+struct Scratch {
+    row: Vec<f32>,
+    decoded: Vec<f64>,
 }
 
 /// The selection applied to voxel values.
@@ -301,6 +411,13 @@ impl Sampler<'_> {
     fn row(&self, j: usize, k: usize, i0: usize, decoded: &mut Vec<f64>, out: &mut [f32]) {
         let data = &self.volume.data;
         let start = (k * self.volume.dims[1] + j) * self.volume.dims[0] + i0;
+        if let Some(selected) = self.byte_selection() {
+            let bytes = &data.raw()[start..start + out.len()];
+            for (o, &b) in out.iter_mut().zip(bytes) {
+                *o = f32::from(u8::from(selected(b)));
+            }
+            return;
+        }
         decoded.resize(out.len(), 0.0);
         match *self.selection {
             Selection::NonZero => {
@@ -335,30 +452,61 @@ impl Sampler<'_> {
         }
     }
 
+    /// Label volumes are mostly bytes: then the test of a byte, compared as it is stored.
+    fn byte_selection(&self) -> Option<impl Fn(u8) -> bool> {
+        let data = &self.volume.data;
+        if data.scalar() != ScalarType::U8 || data.components() != 1 || data.scaling().is_some() {
+            return None;
+        }
+        let (value, nonzero) = match *self.selection {
+            Selection::NonZero => (0, true),
+            Selection::Label { value, .. } => (value, false),
+            Selection::Iso { .. } => return None,
+        };
+        Some(move |b: u8| if nonzero { b != 0 } else { u64::from(b) == value })
+    }
+
+    /// The first and last selected voxels of row `(j, k)` from `i0` on (`len` of them).
+    fn row_span(
+        &self,
+        j: usize,
+        k: usize,
+        i0: usize,
+        len: usize,
+        scratch: &mut Scratch,
+    ) -> Option<(usize, usize)> {
+        if let Some(selected) = self.byte_selection() {
+            let start = (k * self.volume.dims[1] + j) * self.volume.dims[0] + i0;
+            let bytes = &self.volume.data.raw()[start..start + len];
+            let first = bytes.iter().position(|&b| selected(b))?;
+            let last = bytes.iter().rposition(|&b| selected(b)).expect("found one");
+            return Some((first, last));
+        }
+        scratch.row.resize(len, 0.0);
+        self.row(j, k, i0, &mut scratch.decoded, &mut scratch.row);
+        let first = scratch.row.iter().position(|&v| self.inside(v))?;
+        let last = scratch.row.iter().rposition(|&v| self.inside(v)).expect("found one");
+        Some((first, last))
+    }
+
     /// The smallest box of voxels holding every selected one, if any.
     fn bounding_box(&self) -> Option<([usize; 3], [usize; 3])> {
         let [nx, ny, nz] = self.volume.dims;
         (0..nz)
             .into_par_iter()
-            .map_init(
-                || (Vec::new(), vec![0.0f32; nx]),
-                |(decoded, row), k| {
-                    let mut b: Option<([usize; 3], [usize; 3])> = None;
-                    for j in 0..ny {
-                        self.row(j, k, 0, decoded, row);
-                        let first = row.iter().position(|&v| self.inside(v));
-                        let Some(first) = first else { continue };
-                        let last = row.iter().rposition(|&v| self.inside(v)).expect("found one");
-                        b = Some(match b {
-                            None => ([first, j, k], [last, j, k]),
-                            Some((lo, hi)) => {
-                                ([lo[0].min(first), lo[1], k], [hi[0].max(last), j, k])
-                            }
-                        });
-                    }
-                    b
-                },
-            )
+            .map_init(Scratch::default, |scratch, k| {
+                let mut b: Option<([usize; 3], [usize; 3])> = None;
+                for j in 0..ny {
+                    let Some((first, last)) = self.row_span(j, k, 0, nx, scratch) else {
+                        continue;
+                    };
+                    b = Some(match b {
+                        None => ([first, j, k], [last, j, k]),
+                        Some((lo, hi)) => ([lo[0].min(first), lo[1], k], [hi[0].max(last), j, k]),
+                    });
+                }
+                b
+            })
             .reduce(
                 || None,
                 |a, b| match (a, b) {

@@ -137,7 +137,7 @@ fn a_level_set_is_meshed_at_its_level() {
 
 /// Core (2 r from the ends) error of the centerline of a voxelized tube, in radii.
 fn voxel_tube_error(truth: &lumen_synth::Truth, grid: &VoxelGrid) -> lumen_synth::Errors {
-    let v = volume(voxelize(truth, grid).unwrap());
+    let v = volume(voxelize(std::slice::from_ref(truth), grid).unwrap());
     let mesh = surface(&v, &Selection::Label { value: grid.label as u64, layer: 0 }).unwrap();
     assert_clean_sphere_like(&mesh);
     let cl = extract(&mesh, &Options::default()).unwrap();
@@ -189,4 +189,45 @@ fn voxelized_colon_at_8_voxels_per_radius() {
     // issue's 0.5 / 1.5 / 3%: the meshed colon itself is at 0.6-0.9% mean, its folds tilting
     // the cuts' tangent. Measured here: 0.85 / 1.95 / 4.4% (seed 2).
     assert!(err.core.mean <= 0.01 && err.core.p95 <= 0.03 && err.core.max <= 0.05, "{err:?}");
+}
+
+/// One mask written as NIfTI, NRRD and MetaImage (each in its own frame) and read back into
+/// RAS: one centerline, to 1e-6 of its extent (NIfTI's single-precision matrix).
+#[test]
+fn one_mask_in_three_formats_gives_one_centerline() {
+    let truth =
+        lumen_synth::structured_helix(&HelixParams { triangles: 2_000, ..HelixParams::default() })
+            .unwrap()
+            .truth;
+    let grid =
+        VoxelGrid { spacing: [0.8, 0.7, 0.9], oblique_degrees: 30.0, ..VoxelGrid::default() };
+    let v = volume(voxelize(std::slice::from_ref(&truth), &grid).unwrap());
+    let dir = std::env::temp_dir().join(format!("lumen-volume-formats-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let lines: Vec<Vec<[f64; 3]>> = ["tube.nii.gz", "tube.nrrd", "tube.mha"]
+        .iter()
+        .map(|name| {
+            let path = dir.join(name);
+            lumen_volume::write_volume(&path, &v).unwrap();
+            let back = lumen_volume::read_volume(&path, &lumen_volume::ReadOptions::default())
+                .unwrap()
+                .into_frame(Frame::Ras);
+            let mesh = surface(&back, &Selection::NonZero).unwrap();
+            extract(&mesh, &Options::default()).unwrap().points
+        })
+        .collect();
+    // Relative to the centerline's extent (NIfTI keeps its matrix in single precision).
+    let (lo, hi) =
+        lines[0].iter().fold(([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]), |(lo, hi), p| {
+            ([0, 1, 2].map(|k| lo[k].min(p[k])), [0, 1, 2].map(|k| hi[k].max(p[k])))
+        });
+    let extent = (0..3).map(|k| (hi[k] - lo[k]).powi(2)).sum::<f64>().sqrt();
+    for other in &lines[1..] {
+        assert_eq!(other.len(), lines[0].len());
+        for (a, b) in lines[0].iter().zip(other) {
+            let d = (0..3).map(|k| (a[k] - b[k]).powi(2)).sum::<f64>().sqrt();
+            assert!(d <= 1e-6 * extent, "{a:?} vs {b:?}: {} of the extent", d / extent);
+        }
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
 }

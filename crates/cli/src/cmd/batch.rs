@@ -10,6 +10,7 @@ use rayon::prelude::*;
 
 use crate::cmd::extract::{default_output, extract_file, Args, Report};
 use crate::exit::BadInput;
+use crate::input::is_volume;
 
 /// Extracts every input into `dir`; an error only for bad arguments or if any input failed.
 pub fn run(args: &Args, dir: &Path) -> Result<()> {
@@ -23,7 +24,9 @@ pub fn run(args: &Args, dir: &Path) -> Result<()> {
     let inputs = expand(&args.meshes)?;
     if inputs.is_empty() {
         return Err(BadInput(
-            "no mesh files (.ply, .stl, .obj, .vtk, .vtp) among the inputs".into(),
+            "no mesh or volume files (.ply, .stl, .obj, .vtk, .vtp, .nii, .nrrd, .mha, ...) among \
+             the inputs"
+                .into(),
         )
         .into());
     }
@@ -65,7 +68,7 @@ fn expand(paths: &[PathBuf]) -> Result<Vec<PathBuf>> {
             let mut found: Vec<PathBuf> = std::fs::read_dir(path)
                 .with_context(|| format!("reading the directory {}", path.display()))?
                 .filter_map(|e| e.ok().map(|e| e.path()))
-                .filter(|p| p.is_file() && Format::from_path(p).is_some())
+                .filter(|p| p.is_file() && (Format::from_path(p).is_some() || is_volume(p)))
                 .collect();
             found.sort();
             out.extend(found);

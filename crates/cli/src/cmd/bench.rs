@@ -11,9 +11,12 @@ use lumen_io::{read_mesh, write_centerline, InputCounts};
 use lumen_mesh::Topology;
 use lumen_synth::{colon, ColonParams};
 
+use super::bench_volume;
+
 /// Arguments of `lumen bench`.
 #[derive(clap::Args)]
-#[command(after_help = "Examples:\n  lumen bench\n  lumen bench --triangles 4000000 --runs 7")]
+#[command(after_help = "Examples:\n  lumen bench\n  lumen bench --triangles 4000000 --runs 7\n  \
+                        lumen bench --volume --runs 5 --kimimaro /path/to/venv/bin/python")]
 pub struct Args {
     /// Triangles of the colon-like mesh.
     #[arg(long, default_value_t = 1_000_000)]
@@ -30,11 +33,28 @@ pub struct Args {
     /// Measure an existing mesh instead of generating one (used for the child process).
     #[arg(long, hide = true)]
     measure: Option<PathBuf>,
+    /// Benchmark a 512 x 512 x 400 label volume holding a colon instead (NIfTI, gzipped and
+    /// not): stage times, the whole `lumen extract` process, peak memory.
+    #[arg(long)]
+    volume: bool,
+    /// With --volume: also time kimimaro on the same mask with this Python (one with
+    /// kimimaro and nibabel installed).
+    #[arg(long, value_name = "PYTHON", requires = "volume")]
+    kimimaro: Option<PathBuf>,
+    /// Measure an existing volume (used for the child process).
+    #[arg(long, hide = true)]
+    measure_volume: Option<PathBuf>,
 }
 
 pub fn run(args: Args) -> Result<()> {
     if let Some(mesh) = &args.measure {
         return measure(mesh, args.runs);
+    }
+    if let Some(volume) = &args.measure_volume {
+        return bench_volume::measure(volume);
+    }
+    if args.volume {
+        return bench_volume::run(&args.cache, args.seed, args.runs, args.kimimaro.as_deref());
     }
     let mesh = cached_colon(&args)?;
     let stl = mesh.with_extension("stl");
@@ -156,17 +176,17 @@ fn measure(path: &Path, runs: usize) -> Result<()> {
     Ok(())
 }
 
-fn median(mut v: Vec<Duration>) -> Duration {
+pub(super) fn median(mut v: Vec<Duration>) -> Duration {
     v.sort();
     v[v.len() / 2]
 }
 
-fn ms(d: Duration) -> f64 {
+pub(super) fn ms(d: Duration) -> f64 {
     d.as_secs_f64() * 1e3
 }
 
 /// VmHWM from /proc (Linux); elsewhere nothing is printed.
-fn peak_rss_kb() -> Option<u64> {
+pub(super) fn peak_rss_kb() -> Option<u64> {
     let status = std::fs::read_to_string("/proc/self/status").ok()?;
     let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
     line.split_whitespace().nth(1)?.parse().ok()

@@ -2,10 +2,11 @@
 
 use std::path::PathBuf;
 
-use anyhow::{Context, Result};
-use lumen_io::read_mesh;
+use anyhow::Result;
 use lumen_mesh::{Diagnosis, FaceId, Topology, VertexId};
 use serde_json::json;
+
+use crate::input::{read_input, VolumeArgs};
 
 /// Arguments of `lumen check`.
 #[derive(clap::Args)]
@@ -16,8 +17,11 @@ use serde_json::json;
                         lumen extract colon.ply --repair   # weld, drop degenerate, \
                         duplicated faces and tiny pieces")]
 pub struct Args {
-    /// Input mesh: .ply, .stl, .obj, .vtk or .vtp (also .gz).
+    /// Input mesh: .ply, .stl, .obj, .vtk or .vtp (also .gz), or a volume: .nii, .nii.gz,
+    /// .nrrd, .nhdr, .mha or .mhd (meshed at --label or --iso).
     mesh: PathBuf,
+    #[command(flatten)]
+    volume_args: VolumeArgs,
     /// Print JSON instead of text.
     #[arg(long)]
     json: bool,
@@ -29,7 +33,7 @@ const SHOWN: usize = 10;
 /// Returns whether the mesh is clean: no element-level problem (see `Diagnosis::is_clean`),
 /// at least one triangle, one component and no handles.
 pub fn run(args: Args) -> Result<bool> {
-    let mesh = read_mesh(&args.mesh).with_context(|| format!("reading {}", args.mesh.display()))?;
+    let mesh = read_input(&args.mesh, &args.volume_args)?.mesh;
     let topology = Topology::build(&mesh)?;
     let d = Diagnosis::of(&mesh, &topology);
     let handles: usize = d.components.iter().map(|c| c.handles).sum();

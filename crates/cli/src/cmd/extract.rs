@@ -8,10 +8,11 @@ use lumen_centerline::{
     extract_tree, extract_tree_with_topology, CenterlineError, CenterlineTree, Inlet, Method,
     Options,
 };
-use lumen_io::{read_mesh, write_tree, InputCounts};
+use lumen_io::{write_tree, InputCounts};
 use lumen_mesh::{repair, Components, RepairOptions, RepairReport, Topology};
 
 use crate::exit::BadInput;
+use crate::input::{read_input, VolumeArgs};
 use crate::progress::Progress;
 
 /// Arguments of `lumen extract`.
@@ -23,9 +24,12 @@ use crate::progress::Progress;
                         lumen extract intestine.ply -o path.csv --inlet 12.5,-40,80\n  \
                         lumen extract small_intestine.ply -o path.csv --trunk\n  \
                         lumen extract aorta.vtp -o aorta_cl.vtp\n  \
+                        lumen extract ct_seg.nii.gz --label colon -o colon.csv --trunk\n  \
+                        lumen extract levelset.mha --iso 0 -o vessel.vtp\n  \
                         lumen extract scans/ --out-dir centerlines/ --format vtp --json")]
 pub struct Args {
-    /// Input meshes (.ply, .stl, .obj, .vtk or .vtp, also .gz), or directories of them: more
+    /// Input meshes (.ply, .stl, .obj, .vtk or .vtp, also .gz) or volumes (.nii, .nii.gz,
+    /// .nrrd, .nhdr, .mha, .mhd: meshed at --label or --iso), or directories of them: more
     /// than one, or a directory, is a batch (see --out-dir).
     #[arg(required = true, value_name = "MESH")]
     pub(crate) meshes: Vec<PathBuf>,
@@ -78,6 +82,8 @@ pub struct Args {
     /// whose side pouches or touching loops split the front, such as a closed bowel.
     #[arg(long)]
     trunk: bool,
+    #[command(flatten)]
+    volume: VolumeArgs,
     /// Print nothing on success.
     #[arg(short, long)]
     pub(crate) quiet: bool,
@@ -186,8 +192,7 @@ pub fn extract_file(args: &Args, mesh_path: &Path, output: &Path) -> Result<Repo
     let quiet = args.quiet || batch;
     let start = Instant::now();
     let progress = Progress::start(format!("reading {}", mesh_path.display()), quiet);
-    let mut mesh =
-        read_mesh(mesh_path).with_context(|| format!("reading {}", mesh_path.display()))?;
+    let mut mesh = read_input(mesh_path, &args.volume)?.mesh;
     let input = InputCounts { vertices: mesh.vertex_count(), triangles: mesh.face_count() };
     let mut notes = Vec::new();
     if args.repair {
@@ -332,13 +337,16 @@ fn describe(r: &RepairReport) -> String {
     format!("repair: {}", parts.join(", "))
 }
 
-/// `NAME_centerline.EXT` for mesh `NAME.ply` (or `NAME.ply.gz`), in the current directory.
+/// `NAME_centerline.EXT` for mesh `NAME.ply` (or `NAME.ply.gz`, or volume `NAME.nii.gz` or
+/// `NAME.seg.nrrd`), in the current directory.
 pub fn default_output(mesh: &Path, ext: &str) -> PathBuf {
     let name = mesh.file_name().map(|s| s.to_string_lossy().into_owned());
     let name = name.as_deref().unwrap_or("mesh");
     let name = name.strip_suffix(".gz").or(name.strip_suffix(".GZ")).unwrap_or(name);
     let stem = Path::new(name).file_stem().map(|s| s.to_string_lossy().into_owned());
-    PathBuf::from(format!("{}_centerline.{ext}", stem.as_deref().unwrap_or("mesh")))
+    // Slicer's `NAME.seg.nrrd` is NAME's segmentation.
+    let stem = stem.as_deref().map(|s| s.strip_suffix(".seg").unwrap_or(s));
+    PathBuf::from(format!("{}_centerline.{ext}", stem.unwrap_or("mesh")))
 }
 
 /// Refuses an output path that is an input file.

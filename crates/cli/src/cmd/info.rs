@@ -2,24 +2,28 @@
 
 use std::path::PathBuf;
 
-use anyhow::{Context, Result};
-use lumen_io::read_mesh;
+use anyhow::Result;
 use lumen_mesh::{Components, Topology};
 use serde_json::json;
+
+use crate::input::{read_input, VolumeArgs};
 
 /// Arguments of `lumen info`.
 #[derive(clap::Args)]
 #[command(after_help = "Examples:\n  lumen info colon.ply\n  lumen info colon.ply --json")]
 pub struct Args {
-    /// Input mesh: .ply, .stl, .obj, .vtk or .vtp (also .gz).
+    /// Input mesh: .ply, .stl, .obj, .vtk or .vtp (also .gz), or a volume: .nii, .nii.gz,
+    /// .nrrd, .nhdr, .mha or .mhd (meshed at --label or --iso).
     mesh: PathBuf,
+    #[command(flatten)]
+    volume_args: VolumeArgs,
     /// Print JSON instead of text.
     #[arg(long)]
     json: bool,
 }
 
 pub fn run(args: Args) -> Result<()> {
-    let mesh = read_mesh(&args.mesh).with_context(|| format!("reading {}", args.mesh.display()))?;
+    let mesh = read_input(&args.mesh, &args.volume_args)?.mesh;
     let topo = Topology::build(&mesh)?;
     let components = Components::build(&mesh).count();
     let loop_sizes: Vec<usize> = topo.boundary_loops().iter().map(|l| l.len()).collect();

@@ -5,11 +5,12 @@ use std::time::Instant;
 
 use anyhow::{Context, Result};
 use lumen_centerline::{extract_tree, CenterlineError, CenterlineTree, Method, Options};
-use lumen_io::{read_mesh, write_atomic};
+use lumen_io::write_atomic;
 use lumen_mesh::{Components, Mesh};
 
 use crate::cmd::extract::{parse_method, refuse_overwriting_input};
 use crate::exit::BadInput;
+use crate::input::{read_input, VolumeArgs};
 use crate::progress::Progress;
 use crate::render::{figure_png, figure_svg, png, read_branches, Branches, RenderError, Style};
 
@@ -20,8 +21,11 @@ use crate::render::{figure_png, figure_svg, png, read_branches, Branches, Render
                         lumen render aorta.vtp aorta.json -o aorta.svg --size 2400\n  \
                         lumen render scan.stl vmtk_centerline.vtp -o scan.png --units cm")]
 pub struct Args {
-    /// Input mesh: .ply, .stl, .obj, .vtk or .vtp (also .gz).
+    /// Input mesh: .ply, .stl, .obj, .vtk or .vtp (also .gz), or a volume: .nii, .nii.gz,
+    /// .nrrd, .nhdr, .mha or .mhd (meshed at --label or --iso).
     mesh: PathBuf,
+    #[command(flatten)]
+    volume_args: VolumeArgs,
     /// Centerline to draw over it: .csv, .json or .ply as `lumen extract` writes them, or a
     /// VMTK-style .vtp / .vtk [default: extracted from MESH].
     centerline: Option<PathBuf>,
@@ -65,7 +69,7 @@ pub fn run(args: Args) -> Result<()> {
         refuse_overwriting_input(cl, &args.output)?;
     }
     let progress = Progress::start(format!("reading {}", args.mesh.display()), args.quiet);
-    let mesh = read_mesh(&args.mesh).with_context(|| format!("reading {}", args.mesh.display()))?;
+    let mesh = read_input(&args.mesh, &args.volume_args)?.mesh;
     if mesh.face_count() == 0 {
         return Err(bad(RenderError::EmptyMesh)).with_context(|| args.mesh.display().to_string());
     }

@@ -1,6 +1,6 @@
 //! `lumen synth helix|colon|y|tree|hairpin ... -o mesh.ply [--truth truth.csv]`
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
 use clap::Subcommand;
@@ -10,7 +10,10 @@ use lumen_synth::{
     y_bifurcation, Caps, ColonParams, HairpinParams, HelixParams, SynthError, TreeParams, TreeTube,
     Tube, YParams,
 };
+use lumen_synth::{voxelize, Truth, VoxelGrid};
+use lumen_volume::{write_volume, Frame, Volume, VolumeFormat, VoxelData};
 
+use crate::exit::BadInput;
 use crate::progress::Progress;
 
 /// Arguments of `lumen synth`.
@@ -30,7 +33,8 @@ enum Shape {
     /// A helical tube r(t) = (a cos t, a sin t, b t), open at both ends.
     #[command(
         after_help = "Examples:\n  lumen synth helix --triangles 20000 -o helix.ply --truth truth.csv\n  \
-                            lumen synth helix --irregular --triangles 100000 -o helix_mc.ply"
+                            lumen synth helix --irregular --triangles 100000 -o helix_mc.ply\n  \
+                            lumen synth helix --volume helix.nii.gz --spacing 0.6,0.6,0.8 --oblique 30 --truth truth.csv"
     )]
     Helix(HelixArgs),
     /// A colon-like tube: a seeded smooth self-avoiding random centerline, radius modulated
@@ -68,8 +72,10 @@ enum Shape {
 #[derive(clap::Args)]
 struct OutputArgs {
     /// Output mesh: .ply (binary) or .stl.
-    #[arg(short, long)]
-    output: PathBuf,
+    #[arg(short, long, required_unless_present = "volume")]
+    output: Option<PathBuf>,
+    #[command(flatten)]
+    phantom: PhantomArgs,
     /// Also write the true centerline as CSV (x,y,z,radius,arc_length; a tree adds branch and
     /// parent, -1 for the root).
     #[arg(long)]
@@ -77,6 +83,39 @@ struct OutputArgs {
     /// Print nothing on success.
     #[arg(short, long)]
     quiet: bool,
+}
+
+/// A voxelized phantom of the tube instead of (or beside) its mesh.
+#[derive(clap::Args)]
+struct PhantomArgs {
+    /// Write the tube as a label volume: .nii, .nii.gz, .nrrd or .mha (in the file's own
+    /// frame: RAS for NIfTI, LPS for the others, the truth CSV in the same coordinates).
+    #[arg(long, value_name = "OUT")]
+    volume: Option<PathBuf>,
+    /// Voxel size along i, j, k (one value for all three).
+    #[arg(long, value_name = "SX,SY,SZ", default_value = "0.5", value_parser = parse_spacing, requires = "volume")]
+    spacing: [f64; 3],
+    /// Turn the voxel grid by DEG about the world's (1, 1, 1) axis.
+    #[arg(long, value_name = "DEG", default_value_t = 0.0, requires = "volume")]
+    oblique: f64,
+    /// The tube's label value.
+    #[arg(long, value_name = "N", default_value_t = 1, requires = "volume")]
+    label: u8,
+    /// Balls of other labels (N+1, N+2, ...) beside the tube.
+    #[arg(long, value_name = "K", default_value_t = 0, requires = "volume")]
+    distractors: usize,
+}
+
+fn parse_spacing(s: &str) -> Result<[f64; 3], String> {
+    let parts: Vec<f64> = s
+        .split(',')
+        .map(|p| p.trim().parse::<f64>().map_err(|_| format!("`{s}`: not SX,SY,SZ")))
+        .collect::<Result<_, _>>()?;
+    match parts[..] {
+        [x] => Ok([x; 3]),
+        [x, y, z] => Ok([x, y, z]),
+        _ => Err(format!("`{s}`: give one spacing or three, SX,SY,SZ")),
+    }
 }
 
 #[derive(clap::Args)]
@@ -245,11 +284,13 @@ pub fn run(args: Args) -> Result<()> {
                 triangles: h.triangles,
                 seed: h.seed,
             };
-            let tube = generating(&h.out, || match (h.irregular, h.closed, h.blind) {
-                (false, ..) => structured_helix(&params),
-                (true, true, _) => capped_helix(&params, Caps::Closed),
-                (true, _, true) => capped_helix(&params, Caps::Blind),
-                (true, false, false) => irregular_helix(&params),
+            let tube = generating(first_output(&h.out), h.out.quiet, || {
+                match (h.irregular, h.closed, h.blind) {
+                    (false, ..) => structured_helix(&params),
+                    (true, true, _) => capped_helix(&params, Caps::Closed),
+                    (true, _, true) => capped_helix(&params, Caps::Blind),
+                    (true, false, false) => irregular_helix(&params),
+                }
             })?;
             write(&tube, &h.out)
         }
@@ -262,17 +303,13 @@ pub fn run(args: Args) -> Result<()> {
                 fold_amplitude: c.fold_amplitude,
                 fold_period: c.fold_period,
             };
-            let tube =
-                generating(
-                    &c.out,
-                    || {
-                        if c.closed {
-                            closed_colon(&params)
-                        } else {
-                            colon(&params)
-                        }
-                    },
-                )?;
+            let tube = generating(first_output(&c.out), c.out.quiet, || {
+                if c.closed {
+                    closed_colon(&params)
+                } else {
+                    colon(&params)
+                }
+            })?;
             write(&tube, &c.out)
         }
         Shape::Y(y) => {
@@ -287,7 +324,7 @@ pub fn run(args: Args) -> Result<()> {
                 seed: y.seed,
                 closed: y.closed,
             };
-            let tree = generating(&y.out, || y_bifurcation(&params))?;
+            let tree = generating(first_output(&y.out), y.out.quiet, || y_bifurcation(&params))?;
             write_tree(&tree, &y.out)
         }
         Shape::Tree(t) => {
@@ -301,7 +338,7 @@ pub fn run(args: Args) -> Result<()> {
                 seed: t.seed,
                 closed: t.closed,
             };
-            let tree = generating(&t.out, || binary_tree(&params))?;
+            let tree = generating(first_output(&t.out), t.out.quiet, || binary_tree(&params))?;
             write_tree(&tree, &t.out)
         }
         Shape::Hairpin(h) => {
@@ -314,26 +351,68 @@ pub fn run(args: Args) -> Result<()> {
                 seed: h.seed,
                 closed: h.closed,
             };
-            let tube = generating(&h.out, || hairpin(&params))?;
+            let tube = generating(first_output(&h.out), h.out.quiet, || hairpin(&params))?;
             write(&tube, &h.out)
         }
     }
 }
 
 /// Runs a generator with a spinner naming its output.
-fn generating<T>(out: &OutputArgs, f: impl FnOnce() -> Result<T, SynthError>) -> Result<T> {
-    let _progress = Progress::start(format!("generating {}", out.output.display()), out.quiet);
+fn generating<T>(
+    output: &Path,
+    quiet: bool,
+    f: impl FnOnce() -> Result<T, SynthError>,
+) -> Result<T> {
+    let _progress = Progress::start(format!("generating {}", output.display()), quiet);
     Ok(f()?)
 }
 
+/// The first output named: the mesh, else the volume.
+fn first_output(out: &OutputArgs) -> &Path {
+    out.output.as_deref().or(out.phantom.volume.as_deref()).expect("clap requires one")
+}
+
 fn write(tube: &Tube, out: &OutputArgs) -> Result<()> {
+    write_phantom(std::slice::from_ref(&tube.truth), out)?;
     let truth = || tube.truth.to_csv_string();
     write_outputs(&tube.mesh, truth, tube.truth.points.len(), out)
 }
 
 fn write_tree(tree: &TreeTube, out: &OutputArgs) -> Result<()> {
+    write_phantom(&tree.branches, out)?;
     let points = tree.branches.iter().map(|t| t.len()).sum();
     write_outputs(&tree.mesh, || tree.to_csv_string(), points, out)
+}
+
+/// The voxelized phantom, if asked for, in its format's own frame.
+fn write_phantom(truths: &[Truth], out: &OutputArgs) -> Result<()> {
+    let p = &out.phantom;
+    let Some(path) = &p.volume else { return Ok(()) };
+    let format = VolumeFormat::from_path(path).ok_or_else(|| {
+        BadInput(format!("--volume {}: not .nii, .nii.gz, .nrrd or .mha", path.display()))
+    })?;
+    let grid = VoxelGrid {
+        spacing: p.spacing,
+        oblique_degrees: p.oblique,
+        label: p.label,
+        distractors: p.distractors,
+        seed: 1,
+    };
+    let labels = generating(path, out.quiet, || voxelize(truths, &grid))?;
+    let frame = if format == VolumeFormat::Nifti { Frame::Ras } else { Frame::Lps };
+    let [nx, ny, nz] = labels.dims;
+    let volume = Volume {
+        dims: labels.dims,
+        index_to_world: labels.index_to_world,
+        frame,
+        data: VoxelData::from_u8(labels.labels),
+        segments: Vec::new(),
+    };
+    write_volume(path, &volume).with_context(|| format!("writing {}", path.display()))?;
+    if !out.quiet {
+        println!("{}: {nx} x {ny} x {nz} voxels ({})", path.display(), frame.name());
+    }
+    Ok(())
 }
 
 /// Writes the mesh and, if asked, the truth CSV (made only then).
@@ -343,11 +422,13 @@ fn write_outputs(
     truth_points: usize,
     out: &OutputArgs,
 ) -> Result<()> {
-    let (output, truth, quiet) = (&out.output, out.truth.as_deref(), out.quiet);
-    write_mesh(output, mesh).with_context(|| format!("writing {}", output.display()))?;
-    if !quiet {
-        let (v, t) = (mesh.vertex_count(), mesh.face_count());
-        println!("{}: {v} vertices, {t} triangles", output.display());
+    let (truth, quiet) = (out.truth.as_deref(), out.quiet);
+    if let Some(output) = &out.output {
+        write_mesh(output, mesh).with_context(|| format!("writing {}", output.display()))?;
+        if !quiet {
+            let (v, t) = (mesh.vertex_count(), mesh.face_count());
+            println!("{}: {v} vertices, {t} triangles", output.display());
+        }
     }
     if let Some(path) = truth {
         lumen_io::write_atomic(path, |w| w.write_all(truth_csv().as_bytes()))

@@ -1,0 +1,173 @@
+//! `lumen bench --volume`: a CT-sized label volume holding a colon, from `.nii.gz` and `.nii`
+//! to a centerline: where the time goes, the whole process, peak memory, and kimimaro on the
+//! same mask side by side.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::time::{Duration, Instant};
+
+use anyhow::{bail, Context, Result};
+use lumen_centerline::{extract_tree_with_topology, CenterlineTree, Options};
+use lumen_mesh::Topology;
+use lumen_synth::{colon, voxelize, ColonParams, VoxelGrid};
+use lumen_volume::{
+    read_volume, surface, write_volume, Frame, ReadOptions, Selection, Volume, VoxelData,
+};
+
+use super::bench::{median, ms, peak_rss_kb};
+
+/// The benchmark volume: CT-sized, the colon about 1.5% of its voxels.
+const DIMS: [usize; 3] = [512, 512, 400];
+const FILL: f64 = 0.015;
+
+/// Runs the volume benchmark: `runs` interleaved runs of each whole process.
+pub fn run(cache: &Path, seed: u64, runs: usize, kimimaro: Option<&Path>) -> Result<()> {
+    let gz = cached_volume(cache, seed)?;
+    let raw = gz.with_extension("").with_extension("nii");
+    let exe = std::env::current_exe()?;
+    for input in [&gz, &raw] {
+        let status = Command::new(&exe).args(["bench", "--measure-volume"]).arg(input).status()?;
+        if !status.success() {
+            bail!("the measuring process failed ({status})");
+        }
+    }
+    println!();
+    println!("whole process (`lumen extract VOLUME --label 1 -o OUT.csv`), median of {runs} runs, interleaved:");
+    let out = std::env::temp_dir().join(format!("lumen-bench-volume-{}.csv", std::process::id()));
+    let mut times = vec![Vec::new(); 2];
+    let mut kimi: Vec<Duration> = Vec::new();
+    let mut kimi_inner: Vec<f64> = Vec::new();
+    let script =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../benches/scripts/kimimaro_skeleton.py");
+    for _ in 0..runs.max(1) {
+        for (k, input) in [&gz, &raw].into_iter().enumerate() {
+            let start = Instant::now();
+            let status = Command::new(&exe)
+                .arg("extract")
+                .arg(input)
+                .args(["--label", "1", "--quiet", "-o"])
+                .arg(&out)
+                .status()?;
+            if !status.success() {
+                bail!("lumen extract {} failed ({status})", input.display());
+            }
+            times[k].push(start.elapsed());
+        }
+        if let Some(python) = kimimaro {
+            let start = Instant::now();
+            let output = Command::new(python).arg(&script).arg(&gz).arg("1").output()?;
+            if !output.status.success() {
+                bail!("kimimaro failed: {}", String::from_utf8_lossy(&output.stderr));
+            }
+            kimi.push(start.elapsed());
+            let line: serde_json::Value = serde_json::from_slice(&output.stdout)
+                .context("kimimaro's script printed no JSON")?;
+            kimi_inner.push(line["skeletonize_s"].as_f64().unwrap_or(f64::NAN));
+        }
+    }
+    let _ = std::fs::remove_file(&out);
+    let (t_gz, t_raw) = (ms(median(times[0].clone())), ms(median(times[1].clone())));
+    println!("  {:<44} {:>10.1} ms", gz.file_name().unwrap().to_string_lossy(), t_gz);
+    println!("  {:<44} {:>10.1} ms", raw.file_name().unwrap().to_string_lossy(), t_raw);
+    if kimimaro.is_some() {
+        let t_kimi = ms(median(kimi));
+        kimi_inner.sort_by(f64::total_cmp);
+        let inner = 1e3 * kimi_inner[kimi_inner.len() / 2];
+        println!(
+            "  {:<44} {:>10.1} ms   (skeletonize alone {inner:.1} ms)",
+            "kimimaro, .nii.gz", t_kimi
+        );
+        println!(
+            "  kimimaro / lumen: {:.1} (.nii.gz), {:.1} (.nii); skeletonize alone / lumen .nii.gz: {:.1}",
+            t_kimi / t_gz,
+            t_kimi / t_raw,
+            inner / t_gz
+        );
+    }
+    Ok(())
+}
+
+/// Stage times of one volume in this process: read (and inflate), surface, centerline.
+pub fn measure(path: &Path) -> Result<()> {
+    let bytes = std::fs::metadata(path)?.len();
+    let t0 = Instant::now();
+    let volume = read_volume(path, &ReadOptions::default())?;
+    let t1 = Instant::now();
+    let mesh = surface(&volume, &Selection::Label { value: 1, layer: 0 })?;
+    let t2 = Instant::now();
+    let topology = Topology::build(&mesh)?;
+    let tree: CenterlineTree = extract_tree_with_topology(&mesh, &topology, &Options::default())?;
+    let t3 = Instant::now();
+    println!(
+        "{} ({:?} voxels, {:.1} MB on disk), {} threads:",
+        path.display(),
+        volume.dims,
+        bytes as f64 / 1e6,
+        rayon::current_num_threads()
+    );
+    println!("  {:<28} {:>9.1} ms", "read", ms(t1 - t0));
+    println!("  {:<28} {:>9.1} ms   ({} triangles)", "surface", ms(t2 - t1), mesh.face_count());
+    println!("  {:<28} {:>9.1} ms   ({} branches)", "centerline", ms(t3 - t2), tree.len());
+    println!("  {:<28} {:>9.1} ms", "total", ms(t3 - t0));
+    if let Some(kb) = peak_rss_kb() {
+        let voxels = volume.voxel_count() as f64 * volume.data.scalar().size() as f64;
+        println!(
+            "  {:<28} {:>9.1} MB   ({:.1} MB over the volume's {:.1} MB)",
+            "peak resident memory",
+            kb as f64 / 1024.0,
+            kb as f64 / 1024.0 - voxels / (1 << 20) as f64,
+            voxels / (1 << 20) as f64
+        );
+    }
+    Ok(())
+}
+
+/// The colon voxelized into a 512 x 512 x 400 grid (about 1.5% of it), as .nii.gz and .nii,
+/// made on first use.
+fn cached_volume(cache: &Path, seed: u64) -> Result<PathBuf> {
+    std::fs::create_dir_all(cache).with_context(|| format!("creating {}", cache.display()))?;
+    let gz = cache.join(format!("colon_{}x{}x{}_s{seed}.nii.gz", DIMS[0], DIMS[1], DIMS[2]));
+    let raw = gz.with_extension("").with_extension("nii");
+    if gz.exists() && raw.exists() {
+        return Ok(gz);
+    }
+    eprintln!("generating {} (first use)...", gz.display());
+    let params = ColonParams { triangles: 20_000, seed, ..ColonParams::default() };
+    let truth = colon(&params)?.truth;
+    let solid: f64 = truth
+        .arc_length
+        .windows(2)
+        .zip(truth.radii.windows(2))
+        .map(|(s, r)| std::f64::consts::PI * r[0] * r[1] * (s[1] - s[0]))
+        .sum();
+    let spacing = (solid / (FILL * DIMS.iter().product::<usize>() as f64)).cbrt();
+    let grid = VoxelGrid { spacing: [spacing; 3], ..VoxelGrid::default() };
+    let tube = voxelize(std::slice::from_ref(&truth), &grid)?;
+    if (0..3).any(|a| tube.dims[a] > DIMS[a]) {
+        bail!("the colon ({:?} voxels) does not fit {DIMS:?}", tube.dims);
+    }
+    // Centred in the big grid.
+    let shift = [0, 1, 2].map(|a| (DIMS[a] - tube.dims[a]) / 2);
+    let mut labels = vec![0u8; DIMS.iter().product()];
+    for k in 0..tube.dims[2] {
+        for j in 0..tube.dims[1] {
+            let from = (k * tube.dims[1] + j) * tube.dims[0];
+            let to = ((k + shift[2]) * DIMS[1] + j + shift[1]) * DIMS[0] + shift[0];
+            labels[to..to + tube.dims[0]].copy_from_slice(&tube.labels[from..from + tube.dims[0]]);
+        }
+    }
+    let mut index_to_world = tube.index_to_world;
+    for (r, row) in index_to_world.iter_mut().enumerate() {
+        row[3] -= (0..3).map(|a| tube.index_to_world[r][a] * shift[a] as f64).sum::<f64>();
+    }
+    let volume = Volume {
+        dims: DIMS,
+        index_to_world,
+        frame: Frame::Ras,
+        data: VoxelData::from_u8(labels),
+        segments: Vec::new(),
+    };
+    write_volume(&raw, &volume)?;
+    write_volume(&gz, &volume)?;
+    Ok(gz)
+}

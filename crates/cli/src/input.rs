@@ -1,0 +1,96 @@
+//! An input file: a mesh as it is, or a volume meshed at the label asked for.
+
+use std::path::Path;
+
+use anyhow::{Context, Result};
+use lumen_mesh::Mesh;
+use lumen_volume::{surface_of_file, Frame, ReadOptions, Side, SurfaceRequest, VolumeFormat};
+
+use crate::exit::BadInput;
+
+/// The options of a volume input (NIfTI, NRRD, MetaImage); a mesh input takes none.
+#[derive(clap::Args, Clone, Debug)]
+pub struct VolumeArgs {
+    /// Volumes: mesh the voxels of label N, of the segment NAME of a .seg.nrrd, or of a
+    /// TotalSegmentator class (colon, small_bowel, aorta, ...) [default: every non-zero
+    /// voxel].
+    #[arg(long, value_name = "N|NAME", conflicts_with = "iso")]
+    pub label: Option<String>,
+    /// Volumes: mesh a float volume's level set at V (a level set, a probability map).
+    #[arg(long, value_name = "V", allow_negative_numbers = true)]
+    pub iso: Option<f64>,
+    /// With --iso: the inside is below the level (level sets) or above it (probabilities).
+    #[arg(long, value_name = "below|above", default_value = "below", requires = "iso", value_parser = parse_side)]
+    pub inside: SideArg,
+    /// Volumes: the world frame of the surface and the centerline, ras or lps [default: the
+    /// file's own: RAS for NIfTI, the `space` of NRRD, LPS for MetaImage].
+    #[arg(long, value_name = "ras|lps", value_parser = parse_frame)]
+    pub frame: Option<Frame>,
+    /// Volumes: refuse voxel data over this many GiB (checked on the header, before reading).
+    #[arg(long, value_name = "GIB", default_value_t = 4.0)]
+    pub max_volume_gib: f64,
+}
+
+/// `Side`, for clap.
+#[derive(Clone, Copy, Debug)]
+pub struct SideArg(pub Side);
+
+fn parse_side(s: &str) -> Result<SideArg, String> {
+    match s {
+        "below" => Ok(SideArg(Side::Below)),
+        "above" => Ok(SideArg(Side::Above)),
+        other => Err(format!("`{other}`: below or above")),
+    }
+}
+
+fn parse_frame(s: &str) -> Result<Frame, String> {
+    match s.to_ascii_lowercase().as_str() {
+        "ras" => Ok(Frame::Ras),
+        "lps" => Ok(Frame::Lps),
+        other => Err(format!("`{other}`: ras or lps")),
+    }
+}
+
+/// Whether `path` names a volume file (by its extension).
+pub fn is_volume(path: &Path) -> bool {
+    VolumeFormat::from_path(path).is_some()
+}
+
+/// A read input: its triangles, and the frame of a volume's.
+pub struct Input {
+    pub mesh: Mesh,
+    /// `Some` for a volume: the frame its surface is in.
+    pub frame: Option<Frame>,
+}
+
+/// Reads a mesh, or meshes a volume as `args` say.
+pub fn read_input(path: &Path, args: &VolumeArgs) -> Result<Input> {
+    let context = || format!("reading {}", path.display());
+    if !is_volume(path) {
+        if args.label.is_some() || args.iso.is_some() || args.frame.is_some() {
+            return Err(BadInput(format!(
+                "{}: --label, --iso and --frame are for volumes (.nii, .nii.gz, .nrrd, .nhdr, \
+                 .mha, .mhd)",
+                path.display()
+            ))
+            .into());
+        }
+        let mesh = lumen_io::read_mesh(path).with_context(context)?;
+        return Ok(Input { mesh, frame: None });
+    }
+    if !(args.max_volume_gib.is_finite() && args.max_volume_gib > 0.0) {
+        return Err(BadInput(format!(
+            "--max-volume-gib {}: must be positive",
+            args.max_volume_gib
+        ))
+        .into());
+    }
+    let request = SurfaceRequest {
+        label: args.label.clone(),
+        iso: args.iso.map(|v| (v, args.inside.0)),
+        frame: args.frame,
+        read: ReadOptions { max_bytes: (args.max_volume_gib * (1u64 << 30) as f64) as u64 },
+    };
+    let surface = surface_of_file(path, &request).with_context(context)?;
+    Ok(Input { mesh: surface.mesh, frame: Some(surface.frame) })
+}

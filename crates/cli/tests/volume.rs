@@ -1,0 +1,185 @@
+//! Segmentation volumes through the `lumen` binary: phantoms written by `lumen synth
+//! --volume`, meshed and extracted; the same mask in three formats; bad volumes.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+use lumen_synth::{centerline_error, Truth};
+
+fn lumen(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_lumen")).args(args).output().expect("running lumen")
+}
+
+fn ok(out: &Output) -> String {
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    String::from_utf8_lossy(&out.stdout).into_owned()
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("lumen-volume-tests-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir.join(name)
+}
+
+fn s(p: &Path) -> &str {
+    p.to_str().unwrap()
+}
+
+/// Rows of a CSV of numbers, without its header.
+fn rows(path: &Path) -> Vec<Vec<f64>> {
+    let text = std::fs::read_to_string(path).unwrap();
+    text.lines().skip(1).map(|l| l.split(',').map(|v| v.parse().unwrap()).collect()).collect()
+}
+
+fn truth(path: &Path) -> Truth {
+    let rows = rows(path);
+    Truth::from_points(
+        rows.iter().map(|r| [r[0], r[1], r[2]]).collect(),
+        rows.iter().map(|r| r[3]).collect(),
+    )
+}
+
+/// A helix phantom (r = 5 at 0.6 mm: over 8 voxels a radius) on a 30 degree grid, in `ext`.
+fn phantom(name: &str, ext: &str) -> (PathBuf, PathBuf) {
+    let volume = scratch(&format!("{name}.{ext}"));
+    let truth = scratch(&format!("{name}_truth.csv"));
+    ok(&lumen(&[
+        "synth",
+        "helix",
+        "--triangles",
+        "2000",
+        "--volume",
+        s(&volume),
+        "--spacing",
+        "0.6,0.55,0.6",
+        "--oblique",
+        "30",
+        "--distractors",
+        "2",
+        "--truth",
+        s(&truth),
+        "-q",
+    ]));
+    (volume, truth)
+}
+
+#[test]
+fn a_phantom_volume_extracts_on_its_axis() {
+    let (volume, truth_csv) = phantom("helix", "nii.gz");
+    let csv = scratch("helix_cl.csv");
+    // The tube is label 1; the distractors 2 and 3 are left out.
+    ok(&lumen(&["extract", s(&volume), "--label", "1", "-o", s(&csv), "-q"]));
+    let points: Vec<[f64; 3]> = rows(&csv).iter().map(|r| [r[0], r[1], r[2]]).collect();
+    let err = centerline_error(&points, &truth(&truth_csv), 10.0);
+    assert!(err.core.mean <= 0.005 && err.core.p95 <= 0.015 && err.core.max <= 0.03, "{err:?}");
+    assert!(err.coverage >= 0.98, "{err:?}");
+    // Every non-zero voxel: three pieces, the tube the largest.
+    let out = ok(&lumen(&["extract", s(&volume), "-o", s(&csv)]));
+    assert!(out.contains("3 centerlines of 3 pieces"), "{out}");
+}
+
+#[test]
+fn its_surface_passes_check() {
+    let (volume, _) = phantom("check", "mha");
+    for ext in ["ply", "stl", "obj", "vtp"] {
+        let mesh = scratch(&format!("check_surface.{ext}"));
+        let out = ok(&lumen(&["surface", s(&volume), "--label", "1", "-o", s(&mesh)]));
+        assert!(out.contains("(LPS)"), "{out}");
+        let check = lumen(&["check", s(&mesh)]);
+        assert_eq!(
+            check.status.code(),
+            Some(0),
+            "{ext}: {}",
+            String::from_utf8_lossy(&check.stdout)
+        );
+    }
+    // `check` and `info` read the volume itself.
+    assert_eq!(lumen(&["check", s(&volume), "--label", "2"]).status.code(), Some(0));
+    let info = ok(&lumen(&["info", s(&volume), "--label", "1", "--json"]));
+    let v: serde_json::Value = serde_json::from_str(&info).unwrap();
+    assert_eq!((v["boundary_loops"].as_u64(), v["components"].as_u64()), (Some(0), Some(1)));
+}
+
+/// Each format's phantom in its own frame (RAS for NIfTI, LPS for the others), on the truth
+/// written beside it; `--frame` mirrors x and y.
+#[test]
+fn every_format_extracts_on_its_axis_in_its_frame() {
+    for ext in ["nii", "nrrd", "mha"] {
+        let (volume, truth_csv) = phantom(&format!("format_{ext}"), ext);
+        let csv = scratch(&format!("format_{ext}.csv"));
+        ok(&lumen(&["extract", s(&volume), "--label", "1", "-o", s(&csv), "-q"]));
+        let own = rows(&csv);
+        let points: Vec<[f64; 3]> = own.iter().map(|r| [r[0], r[1], r[2]]).collect();
+        let err = centerline_error(&points, &truth(&truth_csv), 10.0);
+        assert!(err.core.mean <= 0.005 && err.core.max <= 0.03, "{ext}: {err:?}");
+        let other = if ext == "nii" { "lps" } else { "ras" };
+        ok(&lumen(&["extract", s(&volume), "--label", "1", "--frame", other, "-o", s(&csv), "-q"]));
+        let mirrored = rows(&csv);
+        assert_eq!(mirrored.len(), own.len());
+        for (a, b) in own.iter().zip(&mirrored) {
+            let expect = [-a[0], -a[1], a[2]];
+            for k in 0..3 {
+                assert!(
+                    (b[k] - expect[k]).abs() <= 1e-6 * (1.0 + a[k].abs()),
+                    "{ext}: {a:?} vs {b:?}"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn bad_volumes_are_exit_code_2_naming_the_problem() {
+    let (volume, _) = phantom("bad", "nii.gz");
+    let csv = scratch("bad.csv");
+    let out = lumen(&["extract", s(&volume), "--label", "9", "-o", s(&csv)]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains("label 9: no voxel selected") && err.contains("label 1:"), "{err}");
+    assert!(!csv.exists());
+    let out = lumen(&["extract", s(&volume), "--label", "no_such_organ", "-o", s(&csv)]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("no_such_organ"));
+    // A truncated file: the error, no output, no panic.
+    let bytes = std::fs::read(&volume).unwrap();
+    let cut = scratch("cut.nii.gz");
+    std::fs::write(&cut, &bytes[..bytes.len() / 2]).unwrap();
+    let out = lumen(&["extract", s(&cut), "-o", s(&csv)]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains("cut.nii.gz") && !err.contains("panicked"), "{err}");
+    assert!(!csv.exists());
+    // Volume options on a mesh.
+    let mesh = scratch("bad_mesh.ply");
+    ok(&lumen(&["synth", "helix", "--triangles", "2000", "-o", s(&mesh), "-q"]));
+    let out = lumen(&["extract", s(&mesh), "--label", "1", "-o", s(&csv)]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("are for volumes"));
+}
+
+#[test]
+fn a_batch_mixes_meshes_and_volumes() {
+    let dir = scratch("mixed");
+    std::fs::create_dir_all(&dir).unwrap();
+    let volume = dir.join("tube.nii.gz");
+    ok(&lumen(&[
+        "synth",
+        "helix",
+        "--triangles",
+        "2000",
+        "--volume",
+        s(&volume),
+        "--spacing",
+        "0.8",
+        "-q",
+    ]));
+    ok(&lumen(&["synth", "helix", "--triangles", "4000", "-o", s(&dir.join("mesh.ply")), "-q"]));
+    let out_dir = scratch("mixed_out");
+    let out = ok(&lumen(&["extract", s(&dir), "--out-dir", s(&out_dir), "--json"]));
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!((v["inputs"].as_u64(), v["failed"].as_u64()), (Some(2), Some(0)));
+    assert!(
+        out_dir.join("tube_centerline.csv").exists()
+            && out_dir.join("mesh_centerline.csv").exists()
+    );
+}
