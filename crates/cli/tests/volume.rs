@@ -183,3 +183,79 @@ fn a_batch_mixes_meshes_and_volumes() {
             && out_dir.join("mesh_centerline.csv").exists()
     );
 }
+
+/// The outputs say the frame of a volume's centerline: the JSON summary, the VTP's field
+/// data and Slicer's `coordinateSystem`.
+#[test]
+fn outputs_name_the_volumes_frame() {
+    for (ext, frame) in [("nii.gz", "RAS"), ("mha", "LPS")] {
+        let volume = scratch(&format!("frame.{ext}"));
+        ok(&lumen(&[
+            "synth",
+            "helix",
+            "--triangles",
+            "2000",
+            "--volume",
+            s(&volume),
+            "--spacing",
+            "0.8",
+            "-q",
+        ]));
+        let json = scratch("frame.json");
+        ok(&lumen(&["extract", s(&volume), "-o", s(&json), "-q"]));
+        let v: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+        assert_eq!(v["summary"]["frame"], frame);
+        let markups = scratch("frame.mrk.json");
+        ok(&lumen(&["extract", s(&volume), "-o", s(&markups), "-q"]));
+        let v: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&markups).unwrap()).unwrap();
+        assert_eq!(v["markups"][0]["coordinateSystem"], frame);
+        let vtp = scratch("frame.vtp");
+        ok(&lumen(&["extract", s(&volume), "--frame", "ras", "-o", s(&vtp), "-q"]));
+        // "RAS" as VTK's ascii string array: its bytes and a terminating zero.
+        assert!(std::fs::read_to_string(&vtp).unwrap().contains("Name=\"SPACE\""));
+        assert!(std::fs::read_to_string(&vtp).unwrap().contains("82 65 83 0"));
+        // `render` reads the volume too.
+        let png = scratch("frame.png");
+        ok(&lumen(&["render", s(&volume), s(&vtp), "-o", s(&png), "--size", "600", "-q"]));
+        assert!(std::fs::metadata(&png).unwrap().len() > 1000);
+    }
+    // A mesh names none, and markups keep Slicer's model frame.
+    let mesh = scratch("frame_mesh.ply");
+    ok(&lumen(&["synth", "helix", "--triangles", "2000", "-o", s(&mesh), "-q"]));
+    let json = scratch("frame_mesh.json");
+    ok(&lumen(&["extract", s(&mesh), "-o", s(&json), "-q"]));
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    assert!(v["summary"]["frame"].is_null());
+}
+
+/// A Y phantom: three branches meeting at one junction.
+#[test]
+fn a_y_phantom_extracts_as_a_tree() {
+    let volume = scratch("y.nrrd");
+    ok(&lumen(&[
+        "synth",
+        "y",
+        "--triangles",
+        "5000",
+        "--volume",
+        s(&volume),
+        "--spacing",
+        "0.6",
+        "--oblique",
+        "20",
+        "-q",
+    ]));
+    let json = scratch("y.json");
+    ok(&lumen(&["extract", s(&volume), "-o", s(&json), "-q"]));
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    let summary = &v["summary"];
+    assert_eq!(
+        (summary["branch_count"].as_u64(), summary["junction_count"].as_u64()),
+        (Some(3), Some(1)),
+        "{summary}"
+    );
+}

@@ -68,13 +68,18 @@ impl CenterlineFormat {
     }
 }
 
-/// The size of the mesh a centerline came from, recorded in the JSON summary.
+/// The mesh a centerline came from, recorded in the JSON summary: its size, and the world
+/// frame of its coordinates when it is a volume's surface.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct InputCounts {
     /// Vertices of the input mesh.
     pub vertices: usize,
     /// Triangles of the input mesh.
     pub triangles: usize,
+    /// `"RAS"` or `"LPS"` for a volume's surface; `None` for a mesh, whose frame the file does
+    /// not say (JSON and VTP then name none, and Slicer markups say LPS, the frame Slicer
+    /// saves models in).
+    pub frame: Option<&'static str>,
 }
 
 /// Writes a centerline to `path` atomically, in the format its extension names.
@@ -129,8 +134,8 @@ pub fn write_tree_to(
         CenterlineFormat::Json => json(w, tree, input),
         CenterlineFormat::Swc => swc(w, tree),
         CenterlineFormat::Obj => obj(w, &tree.branches),
-        CenterlineFormat::Vtp => vtp(w, tree),
-        CenterlineFormat::Markups => markups(w, tree),
+        CenterlineFormat::Vtp => vtp(w, tree, input.frame),
+        CenterlineFormat::Markups => markups(w, tree, input.frame.unwrap_or("LPS")),
     }
 }
 
@@ -274,18 +279,31 @@ fn json(w: &mut dyn Write, tree: &CenterlineTree, input: &InputCounts) -> io::Re
         }).collect::<Vec<_>>(),
         "method": branches.first().map_or("none", |cl| cl.method.name()),
         "input": { "vertices": input.vertices, "triangles": input.triangles },
+        "frame": input.frame,
     });
     serde_json::to_writer_pretty(&mut *w, &value)?;
     writeln!(w)
 }
 
-fn vtp(w: &mut dyn Write, tree: &CenterlineTree) -> io::Result<()> {
+fn vtp(w: &mut dyn Write, tree: &CenterlineTree, frame: Option<&str>) -> io::Result<()> {
     let branches = &tree.branches;
     let n: usize = branches.iter().map(Centerline::len).sum();
     let geometry: Vec<_> = branches.iter().map(|cl| cl.point_geometry()).collect();
     writeln!(w, "<?xml version=\"1.0\"?>")?;
     writeln!(w, "<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\">")?;
     writeln!(w, "  <PolyData>")?;
+    if let Some(frame) = frame {
+        // As Slicer's own VTK files name their frame.
+        writeln!(w, "    <FieldData>")?;
+        writeln!(
+            w,
+            "      <Array type=\"String\" Name=\"SPACE\" NumberOfTuples=\"1\" format=\"ascii\">"
+        )?;
+        let bytes: Vec<String> = frame.bytes().chain([0]).map(|b| b.to_string()).collect();
+        writeln!(w, "        {}", bytes.join(" "))?;
+        writeln!(w, "      </Array>")?;
+        writeln!(w, "    </FieldData>")?;
+    }
     writeln!(
         w,
         "    <Piece NumberOfPoints=\"{n}\" NumberOfVerts=\"0\" NumberOfLines=\"{}\" \
@@ -357,7 +375,7 @@ fn array(
     writeln!(w, "\n        </DataArray>")
 }
 
-fn markups(w: &mut dyn Write, tree: &CenterlineTree) -> io::Result<()> {
+fn markups(w: &mut dyn Write, tree: &CenterlineTree, frame: &str) -> io::Result<()> {
     let curves: Vec<serde_json::Value> = tree
         .branches
         .iter()
@@ -379,7 +397,7 @@ fn markups(w: &mut dyn Write, tree: &CenterlineTree) -> io::Result<()> {
             serde_json::json!({
                 "type": "Curve",
                 "name": format!("Centerline branch {b}"),
-                "coordinateSystem": "LPS",
+                "coordinateSystem": frame,
                 "coordinateUnits": "mm",
                 "controlPoints": points,
                 "measurements": [{

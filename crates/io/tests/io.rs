@@ -648,7 +648,7 @@ fn centerline() -> Centerline {
     Centerline::new(points, vec![1.0, 1.1, 1.2, 1.1, 1.0], Method::Paper)
 }
 
-const INPUT: InputCounts = InputCounts { vertices: 120, triangles: 236 };
+const INPUT: InputCounts = InputCounts { vertices: 120, triangles: 236, frame: None };
 
 fn to_string(format: CenterlineFormat, cl: &Centerline) -> String {
     let mut out = Vec::new();

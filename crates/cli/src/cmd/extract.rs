@@ -192,8 +192,13 @@ pub fn extract_file(args: &Args, mesh_path: &Path, output: &Path) -> Result<Repo
     let quiet = args.quiet || batch;
     let start = Instant::now();
     let progress = Progress::start(format!("reading {}", mesh_path.display()), quiet);
-    let mut mesh = read_input(mesh_path, &args.volume)?.mesh;
-    let input = InputCounts { vertices: mesh.vertex_count(), triangles: mesh.face_count() };
+    let read = read_input(mesh_path, &args.volume)?;
+    let mut mesh = read.mesh;
+    let input = InputCounts {
+        vertices: mesh.vertex_count(),
+        triangles: mesh.face_count(),
+        frame: read.frame.map(|f| f.name()),
+    };
     let mut notes = Vec::new();
     if args.repair {
         progress.stage(format!("repairing {}", mesh_path.display()));
