@@ -63,6 +63,26 @@ pub fn fixture(fixture: Fixture, triangles: usize, ext: &str) -> PathBuf {
     path
 }
 
+/// The CT-sized label volume (512 x 512 x 400 u8, a colon in 1.5% of it) as `ext` ("nii.gz"
+/// or "nii"), made on first use; the same file `lumen bench --volume` reads.
+pub fn volume_fixture(ext: &str) -> PathBuf {
+    let dir = cache_dir();
+    std::fs::create_dir_all(&dir).expect("creating the bench cache directory");
+    let path = dir.join(format!("colon_512x512x400_s1.{ext}"));
+    if !path.exists() {
+        let colon = lumen_synth::ct_colon([512, 512, 400], 0.015, 1).expect("the bench volume");
+        let volume = lumen_volume::Volume {
+            dims: colon.dims,
+            index_to_world: colon.index_to_world,
+            frame: lumen_volume::Frame::Ras,
+            data: lumen_volume::VoxelData::from_u8(colon.labels),
+            segments: Vec::new(),
+        };
+        lumen_volume::write_volume(&path, &volume).expect("writing the bench volume");
+    }
+    path
+}
+
 /// A short label for a size: "100k", "1M", "4M".
 pub fn label(triangles: usize) -> String {
     if triangles >= 1_000_000 && triangles.is_multiple_of(1_000_000) {

@@ -90,4 +90,4 @@ pub use metrics::{
 pub use tree_tube::{BranchLocator, BranchPoint, TreeTube};
 pub use truth::Truth;
 pub use tube::Tube;
-pub use voxelize::{voxelize, LabelVolume, VoxelGrid};
+pub use voxelize::{ct_colon, voxelize, LabelVolume, VoxelGrid};

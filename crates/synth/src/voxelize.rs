@@ -165,6 +165,49 @@ pub fn voxelize(truths: &[Truth], grid: &VoxelGrid) -> Result<LabelVolume, Synth
     Ok(LabelVolume { dims, index_to_world, labels })
 }
 
+/// A CT-sized label volume of `dims` voxels holding the [`crate::colon`] of `seed` (label 1)
+/// in about `fill` of its voxels, centred, on an axis-aligned isotropic grid: the benchmark
+/// of a segmentation's centerline.
+pub fn ct_colon(dims: [usize; 3], fill: f64, seed: u64) -> Result<LabelVolume, SynthError> {
+    if !(fill > 0.0 && fill < 1.0) {
+        return Err(SynthError::InvalidParameter {
+            name: "fill",
+            value: fill,
+            reason: "must be in (0, 1)",
+        });
+    }
+    let params = crate::ColonParams { triangles: 20_000, seed, ..crate::ColonParams::default() };
+    let truth = crate::colon(&params)?.truth;
+    let solid: f64 = truth
+        .arc_length
+        .windows(2)
+        .zip(truth.radii.windows(2))
+        .map(|(s, r)| std::f64::consts::PI * r[0] * r[1] * (s[1] - s[0]))
+        .sum();
+    let spacing = (solid / (fill * dims.iter().product::<usize>() as f64)).cbrt();
+    let tube = voxelize(&[truth], &VoxelGrid { spacing: [spacing; 3], ..VoxelGrid::default() })?;
+    if (0..3).any(|a| tube.dims[a] > dims[a]) {
+        return Err(SynthError::TooLarge {
+            what: "colon in voxels along an axis",
+            count: tube.dims.iter().copied().max().unwrap_or(0) as u64,
+        });
+    }
+    let shift = [0, 1, 2].map(|a| (dims[a] - tube.dims[a]) / 2);
+    let mut labels = vec![0u8; dims.iter().product()];
+    for k in 0..tube.dims[2] {
+        for j in 0..tube.dims[1] {
+            let from = (k * tube.dims[1] + j) * tube.dims[0];
+            let to = ((k + shift[2]) * dims[1] + j + shift[1]) * dims[0] + shift[0];
+            labels[to..to + tube.dims[0]].copy_from_slice(&tube.labels[from..from + tube.dims[0]]);
+        }
+    }
+    let mut index_to_world = tube.index_to_world;
+    for row in &mut index_to_world {
+        row[3] -= (0..3).map(|a| row[a] * shift[a] as f64).sum::<f64>();
+    }
+    Ok(LabelVolume { dims, index_to_world, labels })
+}
+
 /// The grid's unit axes: the world's, turned by `angle` about (1, 1, 1) (Rodrigues).
 fn rotation(angle: f64) -> [[f64; 3]; 3] {
     let k = [1.0 / 3f64.sqrt(); 3];

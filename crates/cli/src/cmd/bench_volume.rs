@@ -9,7 +9,7 @@ use std::time::{Duration, Instant};
 use anyhow::{bail, Context, Result};
 use lumen_centerline::{extract_tree_with_topology, CenterlineTree, Options};
 use lumen_mesh::Topology;
-use lumen_synth::{colon, voxelize, ColonParams, VoxelGrid};
+use lumen_synth::ct_colon;
 use lumen_volume::{
     read_volume, surface, write_volume, Frame, ReadOptions, Selection, Volume, VoxelData,
 };
@@ -132,39 +132,13 @@ fn cached_volume(cache: &Path, seed: u64) -> Result<PathBuf> {
         return Ok(gz);
     }
     eprintln!("generating {} (first use)...", gz.display());
-    let params = ColonParams { triangles: 20_000, seed, ..ColonParams::default() };
-    let truth = colon(&params)?.truth;
-    let solid: f64 = truth
-        .arc_length
-        .windows(2)
-        .zip(truth.radii.windows(2))
-        .map(|(s, r)| std::f64::consts::PI * r[0] * r[1] * (s[1] - s[0]))
-        .sum();
-    let spacing = (solid / (FILL * DIMS.iter().product::<usize>() as f64)).cbrt();
-    let grid = VoxelGrid { spacing: [spacing; 3], ..VoxelGrid::default() };
-    let tube = voxelize(std::slice::from_ref(&truth), &grid)?;
-    if (0..3).any(|a| tube.dims[a] > DIMS[a]) {
-        bail!("the colon ({:?} voxels) does not fit {DIMS:?}", tube.dims);
-    }
-    // Centred in the big grid.
-    let shift = [0, 1, 2].map(|a| (DIMS[a] - tube.dims[a]) / 2);
-    let mut labels = vec![0u8; DIMS.iter().product()];
-    for k in 0..tube.dims[2] {
-        for j in 0..tube.dims[1] {
-            let from = (k * tube.dims[1] + j) * tube.dims[0];
-            let to = ((k + shift[2]) * DIMS[1] + j + shift[1]) * DIMS[0] + shift[0];
-            labels[to..to + tube.dims[0]].copy_from_slice(&tube.labels[from..from + tube.dims[0]]);
-        }
-    }
-    let mut index_to_world = tube.index_to_world;
-    for (r, row) in index_to_world.iter_mut().enumerate() {
-        row[3] -= (0..3).map(|a| tube.index_to_world[r][a] * shift[a] as f64).sum::<f64>();
-    }
+    let colon = ct_colon(DIMS, FILL, seed)?;
+    let (dims, index_to_world) = (colon.dims, colon.index_to_world);
     let volume = Volume {
-        dims: DIMS,
+        dims,
         index_to_world,
         frame: Frame::Ras,
-        data: VoxelData::from_u8(labels),
+        data: VoxelData::from_u8(colon.labels),
         segments: Vec::new(),
     };
     write_volume(&raw, &volume)?;
