@@ -26,10 +26,12 @@ enum Command {
     /// Write the surface of a segmentation volume's label (NIfTI, NRRD, MetaImage): closed,
     /// manifold, outward, in world millimetres.
     Surface(cmd::surface::Args),
-    /// Describe a mesh: counts, boundary loops, components, non-manifold edges, bounding box.
+    /// Describe a mesh (or a volume's surface): counts, boundary loops, components,
+    /// non-manifold edges, bounding box.
     Info(cmd::info::Args),
-    /// List what is wrong with a mesh: non-manifold, degenerate, duplicated and flipped
-    /// elements, isolated vertices, components, handles. Exit code 3 if anything is.
+    /// List what is wrong with a mesh (or a volume's surface): non-manifold, degenerate,
+    /// duplicated and flipped elements, isolated vertices, components, handles. Exit code 3
+    /// if anything is.
     Check(cmd::check::Args),
     /// Write a synthetic tube with a known centerline.
     Synth(cmd::synth::Args),

@@ -212,10 +212,11 @@ fn outputs_name_the_volumes_frame() {
             serde_json::from_str(&std::fs::read_to_string(&markups).unwrap()).unwrap();
         assert_eq!(v["markups"][0]["coordinateSystem"], frame);
         let vtp = scratch("frame.vtp");
-        ok(&lumen(&["extract", s(&volume), "--frame", "ras", "-o", s(&vtp), "-q"]));
-        // "RAS" as VTK's ascii string array: its bytes and a terminating zero.
-        assert!(std::fs::read_to_string(&vtp).unwrap().contains("Name=\"SPACE\""));
-        assert!(std::fs::read_to_string(&vtp).unwrap().contains("82 65 83 0"));
+        ok(&lumen(&["extract", s(&volume), "-o", s(&vtp), "-q"]));
+        // The frame as VTK's ascii string array: its bytes and a terminating zero.
+        let text = std::fs::read_to_string(&vtp).unwrap();
+        let bytes: Vec<String> = frame.bytes().chain([0]).map(|b| b.to_string()).collect();
+        assert!(text.contains("Name=\"SPACE\"") && text.contains(&bytes.join(" ")), "{frame}");
         // `render` reads the volume too.
         let png = scratch("frame.png");
         ok(&lumen(&["render", s(&volume), s(&vtp), "-o", s(&png), "--size", "600", "-q"]));
@@ -229,6 +230,11 @@ fn outputs_name_the_volumes_frame() {
     let v: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
     assert!(v["summary"]["frame"].is_null());
+    let markups = scratch("frame_mesh.mrk.json");
+    ok(&lumen(&["extract", s(&mesh), "-o", s(&markups), "-q"]));
+    let text = std::fs::read_to_string(&markups).unwrap();
+    let v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    assert_eq!(v["markups"][0]["coordinateSystem"], "LPS");
 }
 
 /// A Y phantom: three branches meeting at one junction.

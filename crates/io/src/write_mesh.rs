@@ -73,7 +73,7 @@ pub fn write_mesh_to(w: &mut dyn Write, encoding: MeshEncoding, mesh: &Mesh) -> 
 fn vtp(w: &mut dyn Write, mesh: &Mesh) -> io::Result<()> {
     let (n, t) = (mesh.positions.len() as u64, mesh.triangles.len() as u64);
     // Three blocks, each a u64 byte count then its bytes: points, connectivity, offsets.
-    let (points, connectivity, offsets) = (12 * n, 12 * t, 8 * t);
+    let (points, connectivity, offsets) = (12 * n, 24 * t, 8 * t);
     let at = [0, 8 + points, 16 + points + connectivity];
     write!(
         w,
@@ -85,7 +85,7 @@ fn vtp(w: &mut dyn Write, mesh: &Mesh) -> io::Result<()> {
         <DataArray type=\"Float32\" Name=\"Points\" NumberOfComponents=\"3\" format=\"appended\" offset=\"{}\"/>\n\
       </Points>\n\
       <Polys>\n\
-        <DataArray type=\"Int32\" Name=\"connectivity\" format=\"appended\" offset=\"{}\"/>\n\
+        <DataArray type=\"Int64\" Name=\"connectivity\" format=\"appended\" offset=\"{}\"/>\n\
         <DataArray type=\"Int64\" Name=\"offsets\" format=\"appended\" offset=\"{}\"/>\n\
       </Polys>\n\
     </Piece>\n\
@@ -103,7 +103,7 @@ fn vtp(w: &mut dyn Write, mesh: &Mesh) -> io::Result<()> {
     w.write_all(&connectivity.to_le_bytes())?;
     for chunk in mesh.triangles.chunks(CHUNK) {
         buf.clear();
-        buf.extend(chunk.iter().flatten().flat_map(|v| v.to_le_bytes()));
+        buf.extend(chunk.iter().flatten().flat_map(|&v| u64::from(v).to_le_bytes()));
         w.write_all(&buf)?;
     }
     w.write_all(&offsets.to_le_bytes())?;

@@ -62,7 +62,7 @@ pub fn voxelize(truths: &[Truth], grid: &VoxelGrid) -> Result<LabelVolume, Synth
     if !grid.oblique_degrees.is_finite() {
         return invalid("oblique", grid.oblique_degrees, "must be an angle in degrees");
     }
-    if grid.label == 0 || grid.label as usize + grid.distractors > 255 {
+    if grid.label == 0 || grid.distractors > 255 - grid.label as usize {
         return invalid("label", grid.label as f64, "the label and distractors' must be 1-255");
     }
     assert!(!truths.is_empty(), "a phantom needs a tube");
@@ -82,14 +82,17 @@ pub fn voxelize(truths: &[Truth], grid: &VoxelGrid) -> Result<LabelVolume, Synth
             hi[a] = hi[a].max(c + margin);
         }
     }
-    let dims = [0, 1, 2].map(|a| ((hi[a] - lo[a]) / grid.spacing[a]).ceil() as usize + 1);
-    let count = dims.iter().try_fold(1usize, |n, &d| n.checked_mul(d)).filter(|&n| n <= MAX_VOXELS);
-    let Some(count) = count else {
+    // Counted in f64 first: a tiny spacing must be refused, not overflow.
+    let along = [0, 1, 2].map(|a| ((hi[a] - lo[a]) / grid.spacing[a]).ceil() + 1.0);
+    let total = along.iter().product::<f64>();
+    if total > MAX_VOXELS as f64 {
         return Err(SynthError::TooLarge {
             what: "voxel count",
-            count: dims.iter().product::<usize>() as u64,
+            count: total.min(u64::MAX as f64) as u64,
         });
-    };
+    }
+    let dims = along.map(|n| n as usize);
+    let count = dims.iter().product::<usize>();
     let mut index_to_world = [[0.0; 4]; 3];
     for r in 0..3 {
         for (a, axis) in axes.iter().enumerate() {
@@ -130,18 +133,23 @@ pub fn voxelize(truths: &[Truth], grid: &VoxelGrid) -> Result<LabelVolume, Synth
     });
 
     let mut rng = SplitMix64::new(grid.seed);
+    let mut centres: Vec<[f64; 3]> = Vec::new();
     for d in 0..grid.distractors {
         let value = grid.label + 1 + d as u8;
         let placed = (0..1000).find_map(|_| {
             let ijk = [0, 1, 2].map(|a| rng.next_f64() * (dims[a] - 1) as f64);
             let c = world(ijk);
+            // Apart from each other too: each ball its own piece.
+            let apart = centres.iter().all(|q| {
+                (0..3).map(|a| (q[a] - c[a]).powi(2)).sum::<f64>().sqrt() > 2.0 * ball + gap
+            });
             let clear =
                 tubes.iter().all(|(_, index, _)| index.project(&c).dist > r_max + ball + gap);
             let inside_grid = (0..3).all(|a| {
                 let reach = ball / grid.spacing[a] + 1.0;
                 ijk[a] > reach && ijk[a] + reach < (dims[a] - 1) as f64
             });
-            (clear && inside_grid).then_some(c)
+            (clear && apart && inside_grid).then_some(c)
         });
         let Some(c) = placed else {
             return invalid(
@@ -150,6 +158,7 @@ pub fn voxelize(truths: &[Truth], grid: &VoxelGrid) -> Result<LabelVolume, Synth
                 "no room for them beside the tube",
             );
         };
+        centres.push(c);
         labels.par_chunks_mut(dims[0] * dims[1]).enumerate().for_each(|(k, plane)| {
             for j in 0..dims[1] {
                 for i in 0..dims[0] {
@@ -223,8 +232,9 @@ fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
     a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 }
 
-/// Cells of side `r` holding or neighbouring a truth point: every point within `r` of the
-/// (densely sampled) truth lies in one, so the rest of the grid needs no projection.
+/// Cells of side `r` plus half the longest truth segment, holding or neighbouring a truth
+/// point: every point within `r` of the truth is within a cell of a truth point, so it lies in
+/// one, and the rest of the grid needs no projection.
 struct Near {
     origin: [f64; 3],
     cell: f64,
@@ -234,7 +244,11 @@ struct Near {
 
 impl Near {
     fn new(points: &[[f64; 3]], r: f64) -> Self {
-        let cell = r.max(1e-9);
+        let longest = points
+            .windows(2)
+            .map(|w| (0..3).map(|a| (w[0][a] - w[1][a]).powi(2)).sum::<f64>().sqrt())
+            .fold(0.0, f64::max);
+        let cell = (r + 0.5 * longest).max(1e-9);
         let mut origin = [f64::INFINITY; 3];
         let mut top = [f64::NEG_INFINITY; 3];
         for p in points {
@@ -271,6 +285,21 @@ impl Near {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_grid_too_fine_or_too_many_labels_is_refused() {
+        let truth = Truth::from_points(vec![[0.0; 3], [0.0, 0.0, 10.0]], vec![2.0; 2]);
+        let fine = VoxelGrid { spacing: [1e-300; 3], ..VoxelGrid::default() };
+        assert!(matches!(
+            voxelize(std::slice::from_ref(&truth), &fine),
+            Err(SynthError::TooLarge { .. })
+        ));
+        let many = VoxelGrid { label: 200, distractors: 56, ..VoxelGrid::default() };
+        assert!(matches!(
+            voxelize(&[truth], &many),
+            Err(SynthError::InvalidParameter { name: "label", .. })
+        ));
+    }
 
     /// A straight tube of radius 3 along z, 20 long, on a 30° oblique grid of 0.5.
     #[test]

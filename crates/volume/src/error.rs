@@ -47,6 +47,14 @@ pub enum VolumeError {
     /// A selection that does not fit the data (`--iso` on labels, a fractional label, ...).
     #[error("{0}")]
     BadSelection(String),
+    /// A volume built in memory whose data does not fill its grid.
+    #[error("{voxels} voxels of data for a grid of {dims:?}")]
+    DataSize {
+        /// The grid.
+        dims: [usize; 3],
+        /// Voxels the data holds.
+        voxels: usize,
+    },
     /// The surface would need more vertices than u32 indices address.
     #[error("the surface needs {vertices} vertices, more than a mesh can index")]
     TooManyVertices {

@@ -7,7 +7,7 @@
 
 use std::io::Read;
 
-use flate2::bufread::{GzDecoder, ZlibDecoder};
+use flate2::bufread::{MultiGzDecoder, ZlibDecoder};
 
 use crate::VolumeError;
 
@@ -36,7 +36,8 @@ pub(crate) struct Inflater<'a> {
 }
 
 enum Decoder<'a> {
-    Gzip(GzDecoder<&'a [u8]>),
+    // Every member: bgzip and concatenated streams are several.
+    Gzip(MultiGzDecoder<&'a [u8]>),
     Zlib(ZlibDecoder<&'a [u8]>),
 }
 
@@ -44,7 +45,7 @@ impl<'a> Inflater<'a> {
     /// Inflates `compressed`, which starts at byte `offset` of its file.
     pub(crate) fn new(compressed: &'a [u8], offset: u64) -> Self {
         let decoder = if compressed.starts_with(&[0x1f, 0x8b]) {
-            Decoder::Gzip(GzDecoder::new(compressed))
+            Decoder::Gzip(MultiGzDecoder::new(compressed))
         } else {
             Decoder::Zlib(ZlibDecoder::new(compressed))
         };

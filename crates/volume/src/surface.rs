@@ -25,6 +25,9 @@ const SLAB: usize = 8;
 /// The surface of the voxels `selection` picks, in the volume's world coordinates, oriented
 /// with outward normals whatever the handedness of its index-to-world matrix.
 pub fn surface(volume: &Volume, selection: &Selection) -> Result<Mesh, VolumeError> {
+    if volume.voxel_count() != volume.data.voxels() {
+        return Err(VolumeError::DataSize { dims: volume.dims, voxels: volume.data.voxels() });
+    }
     selection.check(volume)?;
     let sampler = Sampler { volume, selection };
     let Some((lo, hi)) = sampler.bounding_box() else {
@@ -33,11 +36,10 @@ pub fn surface(volume: &Volume, selection: &Selection) -> Result<Mesh, VolumeErr
             present: present(volume),
         });
     };
-    // Grid vertices are voxel centres; the blur reaches one voxel, and one more keeps the
-    // field outside on the grid's faces.
-    let pad = if sampler.blurred() { 2 } else { 1 };
-    let origin = [0, 1, 2].map(|a| lo[a] as i64 - pad);
-    let n = [0, 1, 2].map(|a| hi[a] - lo[a] + 1 + 2 * pad as usize);
+    // Grid vertices are voxel centres, one voxel beyond the selection on every side: there a
+    // label's average takes at most 9 of 27 voxels, so the grid's faces are outside.
+    let origin = [0, 1, 2].map(|a| lo[a] as i64 - 1);
+    let n = [0, 1, 2].map(|a| hi[a] - lo[a] + 3);
     let grid = Grid { origin, n };
     let table = TetTable::new();
     let tets = TetTable::tets();
@@ -159,7 +161,8 @@ fn slab(
                     if (f0 < 0.0) == (f1 < 0.0) {
                         continue;
                     }
-                    let t = (f0 / (f0 - f1)).clamp(0.01, 0.99) as f64;
+                    // In f64: the difference of two large f32 values may overflow.
+                    let t = (f0 as f64 / (f0 as f64 - f1 as f64)).clamp(0.01, 0.99);
                     let p = [
                         x as f64 + t * dx as f64,
                         y as f64 + t * dy as f64,
@@ -445,8 +448,10 @@ impl Sampler<'_> {
                         Side::Below => v - value,
                         Side::Above => value - v,
                     };
-                    // NaN is outside; exactly on the level counts as outside too.
-                    *o = if g < 0.0 { g as f32 } else { (g as f32).max(f32::MIN_POSITIVE) };
+                    // NaN is outside; exactly on the level counts as outside too; infinities
+                    // (a level set's background) are the largest finite values.
+                    let g = g.clamp(-f32::MAX as f64, f32::MAX as f64) as f32;
+                    *o = if g < 0.0 { g } else { g.max(f32::MIN_POSITIVE) };
                 }
             }
         }

@@ -554,12 +554,24 @@ fn pixdim_product_underflows() {
 #[test]
 fn fuzz_regressions_replay() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fuzz/regressions");
+    let mut replayed = 0;
     for (target, format) in [("nifti", Nii), ("nrrd", Nrrd), ("metaimage", MetaImage)] {
+        // A target without findings has no folder.
         let Ok(entries) = std::fs::read_dir(root.join(target)) else { continue };
         for entry in entries {
             let path = entry.unwrap().path();
             let bytes = std::fs::read(&path).unwrap();
-            let _ = read(&bytes, format);
+            // Refused, or a volume whose data fits its grid and whose matrix is finite.
+            if let Ok(v) = read(&bytes, format) {
+                assert_eq!(v.voxel_count(), v.data.voxels(), "{}", path.display());
+                assert!(
+                    v.index_to_world.iter().flatten().all(|c| c.is_finite()),
+                    "{}",
+                    path.display()
+                );
+            }
+            replayed += 1;
         }
     }
+    assert!(replayed >= 1, "no findings under {}", root.display());
 }

@@ -231,3 +231,116 @@ fn one_mask_in_three_formats_gives_one_centerline() {
     }
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// The fast surface against a slow count: one vertex per grid edge whose ends the averaged
+/// indicator puts on either side of 1/2, over the whole padded box; labels touching the
+/// border, several runs per row, a plane count that is no multiple of the slab.
+#[test]
+fn every_crossed_edge_has_its_vertex() {
+    let dims = [23usize, 17, 19];
+    let mut state = 7u64;
+    let mut next = move || {
+        state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        (state >> 33) as f64 / (1u64 << 31) as f64
+    };
+    let centres: Vec<([f64; 3], f64)> = (0..6)
+        .map(|_| ([next() * 23.0, next() * 17.0, next() * 19.0], 1.5 + 3.0 * next()))
+        .collect();
+    let mut labels = vec![0u8; dims.iter().product()];
+    for k in 0..dims[2] {
+        for j in 0..dims[1] {
+            for i in 0..dims[0] {
+                let p = [i as f64, j as f64, k as f64];
+                let hit = centres
+                    .iter()
+                    .any(|(c, r)| (0..3).map(|a| (p[a] - c[a]).powi(2)).sum::<f64>() < r * r);
+                labels[(k * dims[1] + j) * dims[0] + i] =
+                    u8::from(hit || (i + j * 3 + k * 7) % 29 == 0);
+            }
+        }
+    }
+    let at = |i: i64, j: i64, k: i64| -> f64 {
+        let inside = (0..3).all(|a| [i, j, k][a] >= 0 && [i, j, k][a] < dims[a] as i64);
+        if inside {
+            labels[(k as usize * dims[1] + j as usize) * dims[0] + i as usize] as f64
+        } else {
+            0.0
+        }
+    };
+    let field = |i: i64, j: i64, k: i64| {
+        let mut sum = 0.0;
+        for dk in -1..=1 {
+            for dj in -1..=1 {
+                for di in -1..=1 {
+                    sum += at(i + di, j + dj, k + dk);
+                }
+            }
+        }
+        0.5 - sum / 27.0
+    };
+    // Every voxel of the volume and one beyond: the fast code's box is no bigger.
+    let mut crossed = 0;
+    for k in -2..=dims[2] as i64 + 1 {
+        for j in -2..=dims[1] as i64 + 1 {
+            for i in -2..=dims[0] as i64 + 1 {
+                let f0 = field(i, j, k);
+                for dir in 1..8 {
+                    let (di, dj, dk) = (dir & 1, dir >> 1 & 1, dir >> 2);
+                    if (f0 < 0.0) != (field(i + di, j + dj, k + dk) < 0.0) {
+                        crossed += 1;
+                    }
+                }
+            }
+        }
+    }
+    let v = volume(LabelVolume {
+        dims,
+        index_to_world: [[1.0, 0.0, 0.0, 0.0], [0.0, 1.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0]],
+        labels,
+    });
+    let mesh = surface(&v, &Selection::NonZero).unwrap();
+    assert_eq!(mesh.vertex_count(), crossed);
+    let topology = Topology::build(&mesh).unwrap();
+    assert!(Diagnosis::of(&mesh, &topology).is_clean());
+    assert!(topology.boundary_loops().is_empty());
+}
+
+#[test]
+fn a_level_set_with_an_infinite_background_is_meshed() {
+    let n = 16;
+    let mut values = Vec::with_capacity(n * n * n);
+    for k in 0..n {
+        for j in 0..n {
+            for i in 0..n {
+                let p = [i, j, k].map(|x| x as f64 - 7.5);
+                let d = (p[0] * p[0] + p[1] * p[1] + p[2] * p[2]).sqrt() - 4.0;
+                values.push(if d > 1.5 { f32::INFINITY } else { d as f32 });
+            }
+        }
+    }
+    let v = Volume {
+        dims: [n; 3],
+        index_to_world: [[1.0, 0.0, 0.0, 0.0], [0.0, 1.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0]],
+        frame: Frame::Ras,
+        data: VoxelData::from_f32(&values),
+        segments: Vec::new(),
+    };
+    let mesh = surface(&v, &Selection::Iso { value: 0.0, inside: Side::Below }).unwrap();
+    assert_clean_sphere_like(&mesh);
+    assert!(mesh.positions.iter().flatten().all(|c| c.is_finite()));
+}
+
+#[test]
+fn data_that_does_not_fill_its_grid_is_refused() {
+    let v = Volume {
+        dims: [4, 4, 4],
+        index_to_world: [[1.0, 0.0, 0.0, 0.0], [0.0, 1.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0]],
+        frame: Frame::Ras,
+        data: VoxelData::from_u8(vec![1; 60]),
+        segments: Vec::new(),
+    };
+    assert!(matches!(
+        surface(&v, &Selection::NonZero),
+        Err(lumen_volume::VolumeError::DataSize { dims: [4, 4, 4], voxels: 60 })
+    ));
+}

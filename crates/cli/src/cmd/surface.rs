@@ -1,4 +1,4 @@
-//! `lumen surface VOLUME -o surface.{ply,stl,obj}`
+//! `lumen surface VOLUME -o surface.{ply,stl,obj,vtp}`
 
 use std::path::PathBuf;
 use std::time::Instant;
@@ -20,7 +20,7 @@ use crate::input::{is_volume, read_input, VolumeArgs};
 pub struct Args {
     /// Input volume: .nii, .nii.gz, .nrrd, .seg.nrrd, .nhdr, .mha or .mhd.
     volume: PathBuf,
-    /// Output mesh, format by extension: .ply, .stl or .obj.
+    /// Output mesh, format by extension: .ply, .stl, .obj or .vtp.
     #[arg(short, long)]
     output: PathBuf,
     #[command(flatten)]
