@@ -130,7 +130,11 @@ fn slab(
         let above = if z + 1 < nz {
             field.plane(z as i64 + 1)
         } else {
-            Plane { values: vec![1.0; nx * ny], spans: vec![(nx, 0); ny] }
+            Plane {
+                values: vec![1.0; nx * ny],
+                spans: vec![(nx, 0); ny],
+                touched: vec![(0, nx); ny],
+            }
         };
         let planes = [&below, &above];
         let value = |x: usize, y: usize, dz: usize| planes[dz].values[y * nx + x];
@@ -208,7 +212,7 @@ fn slab(
                 }
             }
         }
-        below = above;
+        field.recycle(std::mem::replace(&mut below, above));
     }
     out.rows.push(out.keys.len() as u32);
     out
@@ -219,11 +223,13 @@ fn slab(
 struct Plane {
     values: Vec<f32>,
     spans: Vec<(usize, usize)>,
+    /// Per row, the range outside which the values are the fill.
+    touched: Vec<(usize, usize)>,
 }
 
 impl Plane {
     /// `values`, whose inside lies within `candidates` (per row).
-    fn new(values: Vec<f32>, candidates: &[(usize, usize)], nx: usize) -> Self {
+    fn new(values: Vec<f32>, candidates: Vec<(usize, usize)>, nx: usize) -> Self {
         let spans = candidates
             .iter()
             .enumerate()
@@ -240,7 +246,7 @@ impl Plane {
                 }
             })
             .collect();
-        Self { values, spans }
+        Self { values, spans, touched: candidates }
     }
 }
 
@@ -252,6 +258,13 @@ struct Field<'a> {
     /// for, with their plane index (each is needed by three consecutive grid planes).
     sums: Vec<(i64, Spanned)>,
     scratch: Scratch,
+    /// Buffers kept zero between planes (cleared where they were set): fresh ones would cost
+    /// a page fault per page of every plane.
+    indicator: Vec<f32>,
+    rows: Vec<f32>,
+    total: Vec<f32>,
+    /// Planes done with, whose buffers are reused.
+    spare: Vec<Plane>,
 }
 
 /// A plane of values, rows of `width`, with each row's half-open range of x outside which
@@ -273,7 +286,40 @@ fn union(a: (usize, usize), b: (usize, usize)) -> (usize, usize) {
 
 impl<'a> Field<'a> {
     fn new(sampler: &'a Sampler<'a>, grid: &'a Grid) -> Self {
-        Self { sampler, grid, sums: Vec::new(), scratch: Scratch::default() }
+        let [nx, ny, _] = grid.n;
+        Self {
+            sampler,
+            grid,
+            sums: Vec::new(),
+            scratch: Scratch::default(),
+            indicator: vec![0.0; (nx + 2) * (ny + 2)],
+            rows: vec![0.0; nx * (ny + 2)],
+            total: vec![0.0; nx * ny],
+            spare: Vec::new(),
+        }
+    }
+
+    /// Takes back a plane that is done with, to reuse its buffer.
+    fn recycle(&mut self, plane: Plane) {
+        self.spare.push(plane);
+    }
+
+    /// A buffer of `n[0] * n[1]` copies of `fill`, reused where one is spare.
+    fn buffer(&mut self, fill: f32) -> Vec<f32> {
+        let [nx, ny, _] = self.grid.n;
+        match self.spare.pop() {
+            Some(Plane { mut values, touched, .. }) if self.sampler.blurred() => {
+                for (y, &(first, end)) in touched.iter().enumerate() {
+                    values[y * nx + first.min(end)..y * nx + end].fill(fill);
+                }
+                values
+            }
+            Some(Plane { mut values, .. }) => {
+                values.fill(fill);
+                values
+            }
+            None => vec![fill; nx * ny],
+        }
     }
 
     /// Grid plane `z`: `n[0] * n[1]` values, x fastest.
@@ -281,12 +327,11 @@ impl<'a> Field<'a> {
         let [nx, ny, _] = self.grid.n;
         let k = self.grid.origin[2] + z;
         if !self.sampler.blurred() {
-            let mut values = vec![1.0f32; nx * ny];
-            self.samples(k, 0, &mut values);
-            let spans = vec![(0, nx); ny];
-            return Plane::new(values, &spans, nx);
+            let mut values = self.buffer(1.0);
+            self.samples(k, 0, &mut values, &mut []);
+            return Plane::new(values, vec![(0, nx); ny], nx);
         }
-        let mut total = vec![0.0f32; nx * ny];
+        let mut total = std::mem::take(&mut self.total);
         let mut spans = vec![(nx, 0); ny];
         for dk in -1..=1 {
             let sums = self.in_plane_sums(k + dk);
@@ -299,13 +344,15 @@ impl<'a> Field<'a> {
                 *span = union(*span, (first, end));
             }
         }
-        let mut values = vec![0.5f32; nx * ny];
+        let mut values = self.buffer(0.5);
         for (y, &(first, end)) in spans.iter().enumerate() {
-            for x in y * nx + first..y * nx + end {
+            for x in y * nx + first.min(end)..y * nx + end {
                 values[x] = 0.5 - total[x] / 27.0;
+                total[x] = 0.0;
             }
         }
-        Plane::new(values, &spans, nx)
+        self.total = total;
+        Plane::new(values, spans, nx)
     }
 
     /// The indicator of volume plane `k` summed over each grid vertex's 3 x 3 neighbours in
@@ -316,21 +363,34 @@ impl<'a> Field<'a> {
         }
         let [nx, ny, _] = self.grid.n;
         let (wx, wy) = (nx + 2, ny + 2);
-        let mut indicator = vec![0.0f32; wx * wy];
-        self.samples(k, 1, &mut indicator);
+        let mut indicator = std::mem::take(&mut self.indicator);
+        let mut written = vec![(wx, 0); wy];
+        self.samples(k, 1, &mut indicator, &mut written);
         // Sums along x of each widened row, where its indicator reaches.
-        let mut rows = vec![0.0f32; nx * wy];
+        let mut rows = std::mem::take(&mut self.rows);
         let mut row_spans = vec![(nx, 0); wy];
         for (y, span) in row_spans.iter_mut().enumerate() {
+            let (first, end) = written[y];
+            if first >= end {
+                continue;
+            }
             let r = &indicator[y * wx..(y + 1) * wx];
-            let Some(first) = r.iter().position(|&v| v != 0.0) else { continue };
-            let last = wx - 1 - r.iter().rev().position(|&v| v != 0.0).expect("found one");
-            *span = (first.saturating_sub(2), (last + 1).min(nx));
+            *span = (first.saturating_sub(2), end.min(nx));
             for x in span.0..span.1 {
                 rows[y * nx + x] = r[x] + r[x + 1] + r[x + 2];
             }
+            indicator[y * wx + first..y * wx + end].fill(0.0);
         }
-        let mut sums = Spanned { values: vec![0.0f32; nx * ny], spans: vec![(nx, 0); ny] };
+        // The oldest of the three cached planes gives its buffer, cleared where it was set.
+        let mut sums = if self.sums.len() == 3 {
+            let (_, mut old) = self.sums.remove(0);
+            for (y, &(first, end)) in old.spans.iter().enumerate() {
+                old.values[y * nx + first.min(end)..y * nx + end].fill(0.0);
+            }
+            old
+        } else {
+            Spanned { values: vec![0.0f32; nx * ny], spans: vec![(nx, 0); ny] }
+        };
         for y in 0..ny {
             let span = union(union(row_spans[y], row_spans[y + 1]), row_spans[y + 2]);
             for x in span.0..span.1 {
@@ -339,16 +399,19 @@ impl<'a> Field<'a> {
             }
             sums.spans[y] = span;
         }
-        if self.sums.len() == 3 {
-            self.sums.remove(0);
+        for (y, &(first, end)) in row_spans.iter().enumerate() {
+            rows[y * nx + first.min(end)..y * nx + end].fill(0.0);
         }
+        (self.indicator, self.rows) = (indicator, rows);
         self.sums.push((k, sums));
         &self.sums.last().expect("just pushed").1
     }
 
     /// Volume plane `k` over the grid's rows widened by `margin` on each side, into `out`
-    /// (rows of `n[0] + 2 margin` values); voxels outside the volume keep `out`'s value.
-    fn samples(&mut self, k: i64, margin: i64, out: &mut [f32]) {
+    /// (rows of `n[0] + 2 margin` values); voxels outside the volume keep `out`'s value. An
+    /// indicator is written only where its row selects something, and `written` (if not
+    /// empty) gets each row's range of those values.
+    fn samples(&mut self, k: i64, margin: i64, out: &mut [f32], written: &mut [(usize, usize)]) {
         let dims = self.sampler.volume.dims;
         let [nx, ny, _] = self.grid.n;
         let width = nx + 2 * margin as usize;
@@ -366,10 +429,9 @@ impl<'a> Field<'a> {
             if j < 0 || j >= dims[1] as i64 {
                 continue;
             }
-            let at = y * width + (lo - i0) as usize;
+            let at = (lo - i0) as usize;
             let (j, k) = (j as usize, k as usize);
             if self.sampler.blurred() {
-                // An indicator: zeros where the row selects nothing.
                 let len = (hi - lo) as usize;
                 let Some((first, last)) =
                     self.sampler.row_span(j, k, lo as usize, len, &mut self.scratch)
@@ -379,14 +441,62 @@ impl<'a> Field<'a> {
                 let row = &mut self.scratch.row;
                 row.resize(last + 1 - first, 0.0);
                 self.sampler.row(j, k, lo as usize + first, &mut self.scratch.decoded, row);
-                out[at + first..at + last + 1].copy_from_slice(row);
+                out[y * width + at + first..y * width + at + last + 1].copy_from_slice(row);
+                if let Some(w) = written.get_mut(y) {
+                    *w = (at + first, at + last + 1);
+                }
             } else {
                 let row = &mut self.scratch.row;
                 row.resize((hi - lo) as usize, 0.0);
                 self.sampler.row(j, k, lo as usize, &mut self.scratch.decoded, row);
-                out[at..at + row.len()].copy_from_slice(row);
+                out[y * width + at..y * width + at + row.len()].copy_from_slice(row);
             }
         }
+    }
+}
+
+/// A label test on stored bytes: `byte == b` (or `!=`), run eight bytes at a time where a
+/// row is searched for its first and last selected voxel.
+#[derive(Clone, Copy)]
+struct ByteTest {
+    byte: u8,
+    equal: bool,
+}
+
+impl ByteTest {
+    fn passes(self, b: u8) -> bool {
+        (b == self.byte) == self.equal
+    }
+
+    /// Whether any byte of `word` passes.
+    fn any(self, word: u64) -> bool {
+        let x = word ^ (u64::from(self.byte) * 0x0101_0101_0101_0101);
+        if self.equal {
+            // A zero byte in x (Mycroft's test).
+            x.wrapping_sub(0x0101_0101_0101_0101) & !x & 0x8080_8080_8080_8080 != 0
+        } else {
+            x != 0
+        }
+    }
+
+    /// The first and last passing bytes.
+    fn span(self, bytes: &[u8]) -> Option<(usize, usize)> {
+        let word = |c: &[u8]| u64::from_le_bytes(c.try_into().expect("eight bytes"));
+        let chunks = bytes.len() / 8;
+        let first = (0..chunks)
+            .find(|&c| self.any(word(&bytes[8 * c..8 * c + 8])))
+            .map(|c| 8 * c)
+            .unwrap_or(8 * chunks);
+        let first = first + bytes[first..].iter().position(|&b| self.passes(b))?;
+        let tail = 8 * chunks;
+        let last = match bytes[tail..].iter().rposition(|&b| self.passes(b)) {
+            Some(i) => tail + i,
+            None => {
+                let c = (0..chunks).rev().find(|&c| self.any(word(&bytes[8 * c..8 * c + 8])))?;
+                8 * c + bytes[8 * c..8 * c + 8].iter().rposition(|&b| self.passes(b))?
+            }
+        };
+        Some((first, last))
     }
 }
 
@@ -414,10 +524,10 @@ impl Sampler<'_> {
     fn row(&self, j: usize, k: usize, i0: usize, decoded: &mut Vec<f64>, out: &mut [f32]) {
         let data = &self.volume.data;
         let start = (k * self.volume.dims[1] + j) * self.volume.dims[0] + i0;
-        if let Some(selected) = self.byte_selection() {
+        if let Some(test) = self.byte_selection() {
             let bytes = &data.raw()[start..start + out.len()];
             for (o, &b) in out.iter_mut().zip(bytes) {
-                *o = f32::from(u8::from(selected(b)));
+                *o = f32::from(u8::from(test.passes(b)));
             }
             return;
         }
@@ -458,17 +568,19 @@ impl Sampler<'_> {
     }
 
     /// Label volumes are mostly bytes: then the test of a byte, compared as it is stored.
-    fn byte_selection(&self) -> Option<impl Fn(u8) -> bool> {
+    fn byte_selection(&self) -> Option<ByteTest> {
         let data = &self.volume.data;
         if data.scalar() != ScalarType::U8 || data.components() != 1 || data.scaling().is_some() {
             return None;
         }
-        let (value, nonzero) = match *self.selection {
-            Selection::NonZero => (0, true),
-            Selection::Label { value, .. } => (value, false),
-            Selection::Iso { .. } => return None,
-        };
-        Some(move |b: u8| if nonzero { b != 0 } else { u64::from(b) == value })
+        match *self.selection {
+            Selection::NonZero => Some(ByteTest { byte: 0, equal: false }),
+            // (A label past 255 takes the general path, where it matches nothing.)
+            Selection::Label { value, .. } => {
+                u8::try_from(value).ok().map(|byte| ByteTest { byte, equal: true })
+            }
+            Selection::Iso { .. } => None,
+        }
     }
 
     /// The first and last selected voxels of row `(j, k)` from `i0` on (`len` of them).
@@ -480,12 +592,9 @@ impl Sampler<'_> {
         len: usize,
         scratch: &mut Scratch,
     ) -> Option<(usize, usize)> {
-        if let Some(selected) = self.byte_selection() {
+        if let Some(test) = self.byte_selection() {
             let start = (k * self.volume.dims[1] + j) * self.volume.dims[0] + i0;
-            let bytes = &self.volume.data.raw()[start..start + len];
-            let first = bytes.iter().position(|&b| selected(b))?;
-            let last = bytes.iter().rposition(|&b| selected(b)).expect("found one");
-            return Some((first, last));
+            return test.span(&self.volume.data.raw()[start..start + len]);
         }
         scratch.row.resize(len, 0.0);
         self.row(j, k, i0, &mut scratch.decoded, &mut scratch.row);
@@ -566,4 +675,38 @@ fn present(volume: &Volume) -> String {
     let more =
         if counts.len() > 12 { format!(" and {} more", counts.len() - 12) } else { String::new() };
     format!("{}{more}", shown.join(", "))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The word-at-a-time search against a byte-by-byte one.
+    #[test]
+    fn byte_spans_match_a_plain_search() {
+        let mut state = 99u32;
+        for len in [0usize, 1, 7, 8, 9, 16, 23, 64, 100] {
+            for density in [0u32, 1, 20, 255] {
+                let bytes: Vec<u8> = (0..len)
+                    .map(|_| {
+                        state = state.wrapping_mul(1_103_515_245).wrapping_add(12_345);
+                        let r = state >> 16;
+                        if r % 256 < density {
+                            (r >> 8) as u8 % 4
+                        } else {
+                            0
+                        }
+                    })
+                    .collect();
+                for test in [0u8, 1, 3, 200]
+                    .into_iter()
+                    .flat_map(|byte| [true, false].map(|equal| ByteTest { byte, equal }))
+                {
+                    let first = bytes.iter().position(|&b| test.passes(b));
+                    let last = bytes.iter().rposition(|&b| test.passes(b));
+                    assert_eq!(test.span(&bytes), first.zip(last), "{bytes:?} {}", test.byte);
+                }
+            }
+        }
+    }
 }
