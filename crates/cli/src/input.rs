@@ -4,7 +4,9 @@ use std::path::Path;
 
 use anyhow::{Context, Result};
 use lumen_mesh::Mesh;
-use lumen_volume::{surface_of_file, Frame, ReadOptions, Side, SurfaceRequest, VolumeFormat};
+use lumen_volume::{
+    surface_of_file, Frame, ReadOptions, Side, Smoothing, SurfaceRequest, VolumeFormat,
+};
 
 use crate::exit::BadInput;
 
@@ -26,6 +28,11 @@ pub struct VolumeArgs {
     /// file's own: RAS for NIfTI, the `space` of NRRD, LPS for MetaImage].
     #[arg(long, value_name = "ras|lps", value_parser = parse_frame)]
     pub frame: Option<Frame>,
+    /// Volumes: smooth the surface as Slicer does a segmentation's (windowed sinc, 20
+    /// iterations, pass band 0.01). Off by default: on lumen-synth's voxelized tubes the
+    /// centerline is nearer the truth without it.
+    #[arg(long)]
+    pub smooth: bool,
     /// Volumes: refuse voxel data over this many GiB (checked on the header, before reading).
     #[arg(long, value_name = "GIB", default_value_t = 4.0)]
     pub max_volume_gib: f64,
@@ -67,10 +74,10 @@ pub struct Input {
 pub fn read_input(path: &Path, args: &VolumeArgs) -> Result<Input> {
     let context = || format!("reading {}", path.display());
     if !is_volume(path) {
-        if args.label.is_some() || args.iso.is_some() || args.frame.is_some() {
+        if args.label.is_some() || args.iso.is_some() || args.frame.is_some() || args.smooth {
             return Err(BadInput(format!(
-                "{}: --label, --iso and --frame are for volumes (.nii, .nii.gz, .nrrd, .nhdr, \
-                 .mha, .mhd)",
+                "{}: --label, --iso, --frame and --smooth are for volumes (.nii, .nii.gz, .nrrd, \
+                 .nhdr, .mha, .mhd)",
                 path.display()
             ))
             .into());
@@ -89,6 +96,7 @@ pub fn read_input(path: &Path, args: &VolumeArgs) -> Result<Input> {
         label: args.label.clone(),
         iso: args.iso.map(|v| (v, args.inside.0)),
         frame: args.frame,
+        smooth: args.smooth.then(Smoothing::default),
         read: ReadOptions { max_bytes: (args.max_volume_gib * (1u64 << 30) as f64) as u64 },
     };
     let surface = surface_of_file(path, &request).with_context(context)?;

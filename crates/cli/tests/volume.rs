@@ -93,6 +93,10 @@ fn its_surface_passes_check() {
             String::from_utf8_lossy(&check.stdout)
         );
     }
+    // Smoothed, the same triangles: still clean.
+    let smoothed = scratch("check_smoothed.ply");
+    ok(&lumen(&["surface", s(&volume), "--label", "1", "--smooth", "-o", s(&smoothed)]));
+    assert_eq!(lumen(&["check", s(&smoothed)]).status.code(), Some(0));
     // `check` and `info` read the volume itself.
     assert_eq!(lumen(&["check", s(&volume), "--label", "2"]).status.code(), Some(0));
     let info = ok(&lumen(&["info", s(&volume), "--label", "1", "--json"]));

@@ -5,7 +5,7 @@ use std::path::Path;
 use lumen_mesh::Mesh;
 
 use crate::select::{Selection, Side};
-use crate::{read_volume, surface, Frame, ReadOptions, VolumeError};
+use crate::{read_volume, smooth, surface, Frame, ReadOptions, Smoothing, VolumeError};
 
 /// What to mesh of a volume file, and in which frame, as a user says it.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -16,6 +16,8 @@ pub struct SurfaceRequest {
     pub iso: Option<(f64, Side)>,
     /// The frame of the output; `None` keeps the file's own.
     pub frame: Option<Frame>,
+    /// Windowed-sinc smoothing of the surface, if any.
+    pub smooth: Option<Smoothing>,
     /// Read limits.
     pub read: ReadOptions,
 }
@@ -51,7 +53,10 @@ pub fn surface_of_file(
         (None, Some((value, inside))) => Selection::Iso { value, inside },
         (None, None) => Selection::default_for(&volume)?,
     };
-    let mesh = surface(&volume, &selection)?;
+    let mut mesh = surface(&volume, &selection)?;
+    if let Some(smoothing) = &request.smooth {
+        mesh = smooth(&mesh, smoothing)?;
+    }
     Ok(VolumeSurface {
         mesh,
         frame: volume.frame,

@@ -158,7 +158,7 @@ fn voxelized_helix_at_8_voxels_per_radius() {
         ..VoxelGrid::default()
     };
     let err = voxel_tube_error(&truth, &grid);
-    // Measured: 0.24 / 0.48 / 0.86% of r.
+    // Measured: 0.28 / 0.63 / 0.86% of r.
     assert!(err.core.mean <= 0.005 && err.core.p95 <= 0.015 && err.core.max <= 0.03, "{err:?}");
     assert!(err.coverage >= 0.98, "{err:?}");
 }
@@ -172,7 +172,7 @@ fn voxelized_helix_at_4_voxels_per_radius() {
     let grid =
         VoxelGrid { spacing: [1.25, 1.1, 1.2], oblique_degrees: 30.0, ..VoxelGrid::default() };
     let err = voxel_tube_error(&truth, &grid);
-    // Measured: 1.05 / 2.2 / 3.0% of r.
+    // Measured: 1.05 / 2.22 / 3.03% of r.
     assert!(err.core.mean <= 0.015 && err.core.p95 <= 0.04 && err.core.max <= 0.08, "{err:?}");
     assert!(err.coverage >= 0.98, "{err:?}");
 }
@@ -187,7 +187,7 @@ fn voxelized_colon_at_8_voxels_per_radius() {
     let err = voxel_tube_error(&truth, &grid);
     // The accuracy issue's colon limits (mean 1%, p95 3%, max 5% of r), not the volume
     // issue's 0.5 / 1.5 / 3%: the meshed colon itself is at 0.6-0.9% mean, its folds tilting
-    // the cuts' tangent. Measured here: 0.85 / 1.95 / 4.4% (seed 2).
+    // the cuts' tangent. Measured here: 0.85 / 1.95 / 4.35% (seed 2).
     assert!(err.core.mean <= 0.01 && err.core.p95 <= 0.03 && err.core.max <= 0.05, "{err:?}");
 }
 
@@ -343,4 +343,36 @@ fn data_that_does_not_fill_its_grid_is_refused() {
         surface(&v, &Selection::NonZero),
         Err(lumen_volume::VolumeError::DataSize { dims: [4, 4, 4], voxels: 60 })
     ));
+}
+
+/// Smoothing takes the noise out of a ball's wall without shrinking it, and keeps the
+/// triangles as they were.
+#[test]
+fn smoothing_evens_a_balls_wall_without_shrinking_it() {
+    let m = [[1.0, 0.0, 0.0, 0.0], [0.0, 1.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0]];
+    let centre = [14.3, 15.1, 16.2];
+    let mut raw = surface(&ball([30, 31, 33], m, centre, 10.0), &Selection::NonZero).unwrap();
+    // Vertex noise of 0.3 voxel: the high frequencies the filter is for.
+    let mut state = 5u32;
+    for p in &mut raw.positions {
+        for c in p.iter_mut() {
+            state = state.wrapping_mul(1_103_515_245).wrapping_add(12_345);
+            *c += 0.3 * ((state >> 8) as f32 / (1 << 24) as f32 - 0.5);
+        }
+    }
+    let smooth = lumen_volume::smooth(&raw, &lumen_volume::Smoothing::default()).unwrap();
+    let radii = |mesh: &Mesh| -> (f64, f64) {
+        let r: Vec<f64> = mesh
+            .positions
+            .iter()
+            .map(|p| (0..3).map(|a| (p[a] as f64 - centre[a]).powi(2)).sum::<f64>().sqrt())
+            .collect();
+        let mean = r.iter().sum::<f64>() / r.len() as f64;
+        (mean, (r.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / r.len() as f64).sqrt())
+    };
+    let ((m0, s0), (m1, s1)) = (radii(&raw), radii(&smooth));
+    assert!(s1 < 0.6 * s0, "roughness {s0} -> {s1}");
+    assert!((m1 - m0).abs() < 0.02 * m0, "mean radius {m0} -> {m1}");
+    assert_eq!(smooth.triangles, raw.triangles);
+    assert_clean_sphere_like(&smooth);
 }
