@@ -269,3 +269,32 @@ fn a_y_phantom_extracts_as_a_tree() {
         "{summary}"
     );
 }
+
+/// A centerline written in the other frame is drawn where it belongs on the volume.
+#[test]
+fn render_mirrors_a_centerline_of_the_other_frame() {
+    let volume = scratch("mirror.mha");
+    ok(&lumen(&[
+        "synth",
+        "helix",
+        "--triangles",
+        "2000",
+        "--volume",
+        s(&volume),
+        "--spacing",
+        "0.8",
+        "-q",
+    ]));
+    let mut pictures = Vec::new();
+    for frame in ["lps", "ras"] {
+        // One file name, so that the captions match.
+        let dir = scratch(&format!("mirror_{frame}"));
+        std::fs::create_dir_all(&dir).unwrap();
+        let vtp = dir.join("line.vtp");
+        ok(&lumen(&["extract", s(&volume), "--frame", frame, "-o", s(&vtp), "-q"]));
+        let png = dir.join("view.png");
+        ok(&lumen(&["render", s(&volume), s(&vtp), "-o", s(&png), "--size", "600", "-q"]));
+        pictures.push(std::fs::read(&png).unwrap());
+    }
+    assert!(pictures[0] == pictures[1], "the RAS centerline drawn elsewhere than the LPS one");
+}

@@ -12,7 +12,9 @@ use crate::cmd::extract::{parse_method, refuse_overwriting_input};
 use crate::exit::BadInput;
 use crate::input::{read_input, VolumeArgs};
 use crate::progress::Progress;
-use crate::render::{figure_png, figure_svg, png, read_branches, Branches, RenderError, Style};
+use crate::render::{
+    declared_frame, figure_png, figure_svg, png, read_branches, Branches, RenderError, Style,
+};
 
 /// Arguments of `lumen render`.
 #[derive(clap::Args)]
@@ -69,13 +71,23 @@ pub fn run(args: Args) -> Result<()> {
         refuse_overwriting_input(cl, &args.output)?;
     }
     let progress = Progress::start(format!("reading {}", args.mesh.display()), args.quiet);
-    let mesh = read_input(&args.mesh, &args.volume_args)?.mesh;
+    let input = read_input(&args.mesh, &args.volume_args)?;
+    let mesh = input.mesh;
     if mesh.face_count() == 0 {
         return Err(bad(RenderError::EmptyMesh)).with_context(|| args.mesh.display().to_string());
     }
     let (branches, source) = match &args.centerline {
         Some(path) => {
-            let branches = read_branches(path).map_err(bad)?;
+            let mut branches = read_branches(path).map_err(bad)?;
+            // A volume's centerline written in the other frame is mirrored back onto it.
+            let surface = input.frame.map(|f| f.name());
+            if let (Some(surface), Some(line)) = (surface, declared_frame(path)) {
+                if surface != line {
+                    for p in &mut branches.points {
+                        (p[0], p[1]) = (-p[0], -p[1]);
+                    }
+                }
+            }
             (branches, file_name(path))
         }
         None => {
