@@ -66,7 +66,7 @@ pub fn is_volume(path: &Path) -> bool {
 /// A read input: its triangles, and the frame of a volume's.
 pub struct Input {
     pub mesh: Mesh,
-    /// `Some` for a volume: the frame its surface is in.
+    /// The frame the coordinates are in: a volume's, or the one a mesh file names.
     pub frame: Option<Frame>,
 }
 
@@ -83,7 +83,8 @@ pub fn read_input(path: &Path, args: &VolumeArgs) -> Result<Input> {
             .into());
         }
         let mesh = lumen_io::read_mesh(path).with_context(context)?;
-        return Ok(Input { mesh, frame: None });
+        let frame = lumen_io::declared_frame(path).and_then(|f| parse_frame(f).ok());
+        return Ok(Input { mesh, frame });
     }
     if !(args.max_volume_gib.is_finite() && args.max_volume_gib > 0.0) {
         return Err(BadInput(format!(

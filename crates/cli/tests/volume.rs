@@ -221,6 +221,14 @@ fn outputs_name_the_volumes_frame() {
         let text = std::fs::read_to_string(&vtp).unwrap();
         let bytes: Vec<String> = frame.bytes().chain([0]).map(|b| b.to_string()).collect();
         assert!(text.contains("Name=\"SPACE\"") && text.contains(&bytes.join(" ")), "{frame}");
+        // A surface written from it says its frame, and so its centerline's markups do.
+        let surface = scratch("frame_surface.ply");
+        ok(&lumen(&["surface", s(&volume), "-o", s(&surface), "-q"]));
+        let markups = scratch("frame_surface.mrk.json");
+        ok(&lumen(&["extract", s(&surface), "-o", s(&markups), "-q"]));
+        let text = std::fs::read_to_string(&markups).unwrap();
+        let v: serde_json::Value = serde_json::from_str(&text).unwrap();
+        assert_eq!(v["markups"][0]["coordinateSystem"], frame);
         // `render` reads the volume too.
         let png = scratch("frame.png");
         ok(&lumen(&["render", s(&volume), s(&vtp), "-o", s(&png), "--size", "600", "-q"]));

@@ -40,6 +40,7 @@
 
 mod atomic;
 mod error;
+mod frame;
 mod mmap;
 mod obj;
 mod ply;
@@ -53,6 +54,7 @@ mod write_mesh;
 
 pub use atomic::write_atomic;
 pub use error::{IoError, GZIP_RATIO};
+pub use frame::declared_frame;
 pub use mmap::FileBytes;
 pub use read::{read_mesh, read_mesh_bytes, Format};
 pub use vtk::polydata::{DataArray, PolyData};
@@ -60,4 +62,4 @@ pub use vtk::{read_polydata, read_polydata_bytes};
 pub use write_centerline::{
     write_centerline, write_centerline_to, write_tree, write_tree_to, CenterlineFormat, InputCounts,
 };
-pub use write_mesh::{write_mesh, write_mesh_to, MeshEncoding};
+pub use write_mesh::{write_mesh, write_mesh_in_frame, write_mesh_to, MeshEncoding};

@@ -139,6 +139,18 @@ pub fn write_tree_to(
     }
 }
 
+/// The VTP field data naming the world frame (a VTK string array: its bytes and a zero), as
+/// Slicer's own VTK files name it; nothing without a frame.
+pub(crate) fn space_field(frame: Option<&str>) -> String {
+    let Some(frame) = frame else { return String::new() };
+    let bytes: Vec<String> = frame.bytes().chain([0]).map(|b| b.to_string()).collect();
+    format!(
+        "    <FieldData>\n      <Array type=\"String\" Name=\"SPACE\" NumberOfTuples=\"1\" \
+         format=\"ascii\">\n        {}\n      </Array>\n    </FieldData>\n",
+        bytes.join(" ")
+    )
+}
+
 /// A branch's parent as written: -1 for a root.
 fn parent_id(p: Option<usize>) -> i64 {
     p.map_or(-1, |p| p as i64)
@@ -292,18 +304,7 @@ fn vtp(w: &mut dyn Write, tree: &CenterlineTree, frame: Option<&str>) -> io::Res
     writeln!(w, "<?xml version=\"1.0\"?>")?;
     writeln!(w, "<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\">")?;
     writeln!(w, "  <PolyData>")?;
-    if let Some(frame) = frame {
-        // As Slicer's own VTK files name their frame.
-        writeln!(w, "    <FieldData>")?;
-        writeln!(
-            w,
-            "      <Array type=\"String\" Name=\"SPACE\" NumberOfTuples=\"1\" format=\"ascii\">"
-        )?;
-        let bytes: Vec<String> = frame.bytes().chain([0]).map(|b| b.to_string()).collect();
-        writeln!(w, "        {}", bytes.join(" "))?;
-        writeln!(w, "      </Array>")?;
-        writeln!(w, "    </FieldData>")?;
-    }
+    write!(w, "{}", space_field(frame))?;
     writeln!(
         w,
         "    <Piece NumberOfPoints=\"{n}\" NumberOfVerts=\"0\" NumberOfLines=\"{}\" \

@@ -49,28 +49,45 @@ impl MeshEncoding {
 const CHUNK: usize = 1 << 15;
 
 /// Writes a mesh to `path` atomically, in the format its extension names (binary PLY,
-/// binary STL or OBJ).
+/// binary STL, OBJ or VTP).
 pub fn write_mesh(path: &Path, mesh: &Mesh) -> Result<(), IoError> {
+    write_mesh_in_frame(path, mesh, None)
+}
+
+/// [`write_mesh`], saying in the file which world frame (`"RAS"` or `"LPS"`) the coordinates
+/// are in, as 3D Slicer does: `SPACE=RAS` in the header's comment (PLY, OBJ, STL), a `SPACE`
+/// field-data string (VTP). [`crate::declared_frame`] reads it back.
+pub fn write_mesh_in_frame(path: &Path, mesh: &Mesh, frame: Option<&str>) -> Result<(), IoError> {
     let encoding = Format::from_path(path)
         .and_then(MeshEncoding::for_format)
         .ok_or_else(|| IoError::UnknownFormat { path: path.into() })?;
-    write_atomic(path, |w| write_mesh_to(w, encoding, mesh))
+    write_atomic(path, |w| encode(w, encoding, mesh, frame))
 }
 
 /// Writes a mesh to any writer. Buffering is the caller's business.
 pub fn write_mesh_to(w: &mut dyn Write, encoding: MeshEncoding, mesh: &Mesh) -> io::Result<()> {
+    encode(w, encoding, mesh, None)
+}
+
+fn encode(
+    w: &mut dyn Write,
+    encoding: MeshEncoding,
+    mesh: &Mesh,
+    frame: Option<&str>,
+) -> io::Result<()> {
+    let note = frame.map_or(String::new(), |f| format!(" SPACE={f}"));
     match encoding {
-        MeshEncoding::PlyBinaryLittleEndian => ply_binary(w, mesh, false),
-        MeshEncoding::PlyBinaryBigEndian => ply_binary(w, mesh, true),
-        MeshEncoding::PlyAscii => ply_ascii(w, mesh),
-        MeshEncoding::StlBinary => stl_binary(w, mesh),
-        MeshEncoding::StlAscii => stl_ascii(w, mesh),
-        MeshEncoding::Obj => obj(w, mesh),
-        MeshEncoding::Vtp => vtp(w, mesh),
+        MeshEncoding::PlyBinaryLittleEndian => ply_binary(w, mesh, false, &note),
+        MeshEncoding::PlyBinaryBigEndian => ply_binary(w, mesh, true, &note),
+        MeshEncoding::PlyAscii => ply_ascii(w, mesh, &note),
+        MeshEncoding::StlBinary => stl_binary(w, mesh, &note),
+        MeshEncoding::StlAscii => stl_ascii(w, mesh, &note),
+        MeshEncoding::Obj => obj(w, mesh, &note),
+        MeshEncoding::Vtp => vtp(w, mesh, frame),
     }
 }
 
-fn vtp(w: &mut dyn Write, mesh: &Mesh) -> io::Result<()> {
+fn vtp(w: &mut dyn Write, mesh: &Mesh, frame: Option<&str>) -> io::Result<()> {
     let (n, t) = (mesh.positions.len() as u64, mesh.triangles.len() as u64);
     // Three blocks, each a u64 byte count then its bytes: points, connectivity, offsets.
     let (points, connectivity, offsets) = (12 * n, 24 * t, 8 * t);
@@ -79,7 +96,7 @@ fn vtp(w: &mut dyn Write, mesh: &Mesh) -> io::Result<()> {
         w,
         "<?xml version=\"1.0\"?>\n\
 <VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n\
-  <PolyData>\n\
+  <PolyData>\n{}\
     <Piece NumberOfPoints=\"{n}\" NumberOfVerts=\"0\" NumberOfLines=\"0\" NumberOfStrips=\"0\" NumberOfPolys=\"{t}\">\n\
       <Points>\n\
         <DataArray type=\"Float32\" Name=\"Points\" NumberOfComponents=\"3\" format=\"appended\" offset=\"{}\"/>\n\
@@ -91,7 +108,10 @@ fn vtp(w: &mut dyn Write, mesh: &Mesh) -> io::Result<()> {
     </Piece>\n\
   </PolyData>\n\
   <AppendedData encoding=\"raw\">\n_",
-        at[0], at[1], at[2]
+        crate::write_centerline::space_field(frame),
+        at[0],
+        at[1],
+        at[2]
     )?;
     w.write_all(&points.to_le_bytes())?;
     let mut buf = Vec::with_capacity(CHUNK * 12);
@@ -115,10 +135,10 @@ fn vtp(w: &mut dyn Write, mesh: &Mesh) -> io::Result<()> {
     w.write_all(b"\n  </AppendedData>\n</VTKFile>\n")
 }
 
-fn ply_header(w: &mut dyn Write, mesh: &Mesh, format: &str) -> io::Result<()> {
+fn ply_header(w: &mut dyn Write, mesh: &Mesh, format: &str, note: &str) -> io::Result<()> {
     write!(
         w,
-        "ply\nformat {format} 1.0\ncomment written by lumen\nelement vertex {}\n\
+        "ply\nformat {format} 1.0\ncomment written by lumen{note}\nelement vertex {}\n\
 property float x\nproperty float y\nproperty float z\nelement face {}\n\
 property list uchar int vertex_indices\nend_header\n",
         mesh.positions.len(),
@@ -126,8 +146,9 @@ property list uchar int vertex_indices\nend_header\n",
     )
 }
 
-fn ply_binary(w: &mut dyn Write, mesh: &Mesh, big: bool) -> io::Result<()> {
-    ply_header(w, mesh, if big { "binary_big_endian" } else { "binary_little_endian" })?;
+fn ply_binary(w: &mut dyn Write, mesh: &Mesh, big: bool, note: &str) -> io::Result<()> {
+    let format = if big { "binary_big_endian" } else { "binary_little_endian" };
+    ply_header(w, mesh, format, note)?;
     let word = |x: u32| if big { x.to_be_bytes() } else { x.to_le_bytes() };
     if !big && cfg!(target_endian = "little") {
         w.write_all(bytemuck::cast_slice(&mesh.positions))?;
@@ -153,8 +174,8 @@ fn ply_binary(w: &mut dyn Write, mesh: &Mesh, big: bool) -> io::Result<()> {
     Ok(())
 }
 
-fn ply_ascii(w: &mut dyn Write, mesh: &Mesh) -> io::Result<()> {
-    ply_header(w, mesh, "ascii")?;
+fn ply_ascii(w: &mut dyn Write, mesh: &Mesh, note: &str) -> io::Result<()> {
+    ply_header(w, mesh, "ascii", note)?;
     for [x, y, z] in &mesh.positions {
         writeln!(w, "{x} {y} {z}")?;
     }
@@ -181,10 +202,11 @@ fn normal([a, b, c]: [[f32; 3]; 3]) -> [f32; 3] {
     }
 }
 
-fn stl_binary(w: &mut dyn Write, mesh: &Mesh) -> io::Result<()> {
+fn stl_binary(w: &mut dyn Write, mesh: &Mesh, note: &str) -> io::Result<()> {
     // Must not start with "solid", or naive readers take it for ASCII.
     let mut header = [b' '; 80];
-    header[..23].copy_from_slice(b"binary STL from lumen\n\0");
+    let text = format!("binary STL from lumen{note}\n\0");
+    header[..text.len()].copy_from_slice(text.as_bytes());
     w.write_all(&header)?;
     let count = u32::try_from(mesh.triangles.len())
         .map_err(|_| io::Error::new(io::ErrorKind::InvalidInput, "too many triangles for STL"))?;
@@ -204,8 +226,8 @@ fn stl_binary(w: &mut dyn Write, mesh: &Mesh) -> io::Result<()> {
     Ok(())
 }
 
-fn stl_ascii(w: &mut dyn Write, mesh: &Mesh) -> io::Result<()> {
-    writeln!(w, "solid lumen")?;
+fn stl_ascii(w: &mut dyn Write, mesh: &Mesh, note: &str) -> io::Result<()> {
+    writeln!(w, "solid lumen{note}")?;
     for t in &mesh.triangles {
         let p = corners(mesh, t);
         let [i, j, k] = normal(p);
@@ -218,8 +240,8 @@ fn stl_ascii(w: &mut dyn Write, mesh: &Mesh) -> io::Result<()> {
     writeln!(w, "endsolid lumen")
 }
 
-fn obj(w: &mut dyn Write, mesh: &Mesh) -> io::Result<()> {
-    writeln!(w, "# written by lumen")?;
+fn obj(w: &mut dyn Write, mesh: &Mesh, note: &str) -> io::Result<()> {
+    writeln!(w, "# written by lumen{note}")?;
     for [x, y, z] in &mesh.positions {
         writeln!(w, "v {x} {y} {z}")?;
     }

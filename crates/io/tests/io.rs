@@ -997,3 +997,25 @@ fn markups_have_a_curve_per_branch_with_radii() {
     assert_eq!(curves[1]["measurements"][0]["name"], "Radius");
     assert_eq!(curves[1]["measurements"][0]["controlPointValues"][3], 0.6);
 }
+
+#[test]
+fn a_mesh_written_in_a_frame_says_so_and_reads_back_the_same() {
+    let dir = scratch("frames");
+    let mesh = tube(10, 4);
+    for name in ["m.ply", "m.stl", "m.obj", "m.vtp"] {
+        let path = dir.join(name);
+        lumen_io::write_mesh_in_frame(&path, &mesh, Some("RAS")).unwrap();
+        assert_eq!(lumen_io::declared_frame(&path), Some("RAS"), "{name}");
+        assert!(same_geometry(&read_mesh(&path).unwrap(), &mesh), "{name}");
+        lumen_io::write_mesh_in_frame(&path, &mesh, Some("LPS")).unwrap();
+        assert_eq!(lumen_io::declared_frame(&path), Some("LPS"), "{name}");
+        write_mesh(&path, &mesh).unwrap();
+        assert_eq!(lumen_io::declared_frame(&path), None, "{name}");
+    }
+    // Slicer's ASCII STL and OBJ headers.
+    fs::write(dir.join("s.stl"), "solid SPACE=LPS\nendsolid\n").unwrap();
+    assert_eq!(lumen_io::declared_frame(&dir.join("s.stl")), Some("LPS"));
+    fs::write(dir.join("s.obj"), "# a model\n# SPACE=RAS\nv 0 0 0\n# SPACE=LPS\n").unwrap();
+    assert_eq!(lumen_io::declared_frame(&dir.join("s.obj")), Some("RAS"));
+    fs::remove_dir_all(&dir).unwrap();
+}

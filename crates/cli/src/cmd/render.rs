@@ -12,9 +12,7 @@ use crate::cmd::extract::{parse_method, refuse_overwriting_input};
 use crate::exit::BadInput;
 use crate::input::{read_input, VolumeArgs};
 use crate::progress::Progress;
-use crate::render::{
-    declared_frame, figure_png, figure_svg, png, read_branches, Branches, RenderError, Style,
-};
+use crate::render::{figure_png, figure_svg, png, read_branches, Branches, RenderError, Style};
 
 /// Arguments of `lumen render`.
 #[derive(clap::Args)]
@@ -79,9 +77,9 @@ pub fn run(args: Args) -> Result<()> {
     let (branches, source) = match &args.centerline {
         Some(path) => {
             let mut branches = read_branches(path).map_err(bad)?;
-            // A volume's centerline written in the other frame is mirrored back onto it.
+            // A centerline written in the other frame is mirrored back onto the surface.
             let surface = input.frame.map(|f| f.name());
-            if let (Some(surface), Some(line)) = (surface, declared_frame(path)) {
+            if let (Some(surface), Some(line)) = (surface, lumen_io::declared_frame(path)) {
                 if surface != line {
                     for p in &mut branches.points {
                         (p[0], p[1]) = (-p[0], -p[1]);

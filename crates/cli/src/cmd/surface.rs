@@ -41,7 +41,7 @@ pub fn run(args: Args) -> Result<()> {
     }
     refuse_overwriting_input(&args.volume, &args.output)?;
     let input = read_input(&args.volume, &args.volume_args)?;
-    lumen_io::write_mesh(&args.output, &input.mesh)
+    lumen_io::write_mesh_in_frame(&args.output, &input.mesh, input.frame.map(|f| f.name()))
         .with_context(|| format!("writing {}", args.output.display()))?;
     if !args.quiet {
         let frame = input.frame.map_or("", |f| f.name());

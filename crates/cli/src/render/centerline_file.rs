@@ -46,27 +46,6 @@ pub fn read_branches(path: &Path) -> Result<Branches, RenderError> {
     Ok(branches)
 }
 
-/// The world frame a centerline file says it is in (`lumen extract` of a volume writes it:
-/// the JSON summary's `frame`, a VTP's `SPACE` field-data string); `None` where it says none.
-pub fn declared_frame(path: &Path) -> Option<&'static str> {
-    let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("").to_ascii_lowercase();
-    let text = match ext.as_str() {
-        "json" | "vtp" => std::fs::read(path).ok()?,
-        _ => return None,
-    };
-    let named = |name: &str| ["RAS", "LPS"].into_iter().find(|f| *f == name);
-    if ext == "json" {
-        let value: Value = serde_json::from_slice(&text).ok()?;
-        return named(value["summary"]["frame"].as_str()?);
-    }
-    // `<Array type="String" Name="SPACE" ...>` then the string's bytes and a zero.
-    let text = String::from_utf8_lossy(&text);
-    let after = &text[text.find("Name=\"SPACE\"")?..];
-    let body = &after[after.find('>')? + 1..after.find("</Array>")?];
-    let bytes: Vec<u8> = body.split_whitespace().map_while(|b| b.parse().ok()).collect();
-    named(std::str::from_utf8(bytes.split(|&b| b == 0).next()?).ok()?)
-}
-
 /// A problem at a line (counted from 1; 0 for none).
 type LineError = (usize, String);
 

@@ -23,7 +23,7 @@ mod sweep_plot;
 mod view;
 
 pub use branches::Branches;
-pub use centerline_file::{declared_frame, read_branches};
+pub use centerline_file::read_branches;
 pub use error::RenderError;
 pub use figure::{figure_png, figure_svg, Style};
 pub use image::Image;
