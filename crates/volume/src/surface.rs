@@ -1,5 +1,6 @@
 //! The selected voxels' surface: marching tetrahedra on the Kuhn split of the voxel-centre
-//! grid, streamed by slabs of planes in parallel, visiting only the selection's bounding box.
+//! grid, streamed by slabs of planes in parallel, visiting only the selection's bounding box,
+//! and in each plane only each row's span of it (label bytes searched eight at a time).
 //!
 //! A label is meshed as the 1/2 level of its indicator averaged over each voxel's 3 x 3 x 3
 //! neighbourhood: the average (a multiple of 1/27) never equals 1/2, so no grid value lies
