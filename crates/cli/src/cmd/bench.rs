@@ -37,6 +37,9 @@ pub struct Args {
     /// not): stage times, the whole `lumen extract` process, peak memory.
     #[arg(long)]
     volume: bool,
+    /// With --volume: the volume's voxels along i, j and k.
+    #[arg(long, value_name = "NX,NY,NZ", default_value = "512,512,400", value_parser = parse_dims, requires = "volume")]
+    dims: [usize; 3],
     /// With --volume: also time kimimaro on the same mask with this Python (one with
     /// kimimaro and nibabel installed).
     #[arg(long, value_name = "PYTHON", requires = "volume")]
@@ -54,7 +57,8 @@ pub fn run(args: Args) -> Result<()> {
         return bench_volume::measure(volume);
     }
     if args.volume {
-        return bench_volume::run(&args.cache, args.seed, args.runs, args.kimimaro.as_deref());
+        let kimimaro = args.kimimaro.as_deref();
+        return bench_volume::run(&args.cache, args.dims, args.seed, args.runs, kimimaro);
     }
     let mesh = cached_colon(&args)?;
     let stl = mesh.with_extension("stl");
@@ -178,6 +182,16 @@ fn measure(path: &Path, runs: usize) -> Result<()> {
         println!("  {:<28} {:>9.1} MB", "peak resident memory", kb as f64 / 1024.0);
     }
     Ok(())
+}
+
+fn parse_dims(s: &str) -> Result<[usize; 3], String> {
+    let n: Vec<usize> = s.split(',').filter_map(|p| p.trim().parse().ok()).collect();
+    match n[..] {
+        [x, y, z] if x.checked_mul(y).and_then(|v| v.checked_mul(z)).is_some_and(|v| v > 0) => {
+            Ok([x, y, z])
+        }
+        _ => Err(format!("`{s}`: give three voxel counts NX,NY,NZ")),
+    }
 }
 
 pub(super) fn median(mut v: Vec<Duration>) -> Duration {

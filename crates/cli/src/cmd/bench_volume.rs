@@ -16,13 +16,18 @@ use lumen_volume::{
 
 use super::bench::{median, ms, peak_rss_kb};
 
-/// The benchmark volume: CT-sized, the colon about 1.5% of its voxels.
-const DIMS: [usize; 3] = [512, 512, 400];
+/// The colon fills about 1.5% of the benchmark volume's voxels.
 const FILL: f64 = 0.015;
 
 /// Runs the volume benchmark: `runs` interleaved runs of each whole process.
-pub fn run(cache: &Path, seed: u64, runs: usize, kimimaro: Option<&Path>) -> Result<()> {
-    let gz = cached_volume(cache, seed)?;
+pub fn run(
+    cache: &Path,
+    dims: [usize; 3],
+    seed: u64,
+    runs: usize,
+    kimimaro: Option<&Path>,
+) -> Result<()> {
+    let gz = cached_volume(cache, dims, seed)?;
     let raw = gz.with_extension("").with_extension("nii");
     let exe = std::env::current_exe()?;
     for input in [&gz, &raw] {
@@ -122,17 +127,17 @@ pub fn measure(path: &Path) -> Result<()> {
     Ok(())
 }
 
-/// The colon voxelized into a 512 x 512 x 400 grid (about 1.5% of it), as .nii.gz and .nii,
-/// made on first use.
-fn cached_volume(cache: &Path, seed: u64) -> Result<PathBuf> {
+/// The colon voxelized into a grid of `dims` (about 1.5% of it), as .nii.gz and .nii, made
+/// on first use.
+fn cached_volume(cache: &Path, dims: [usize; 3], seed: u64) -> Result<PathBuf> {
     std::fs::create_dir_all(cache).with_context(|| format!("creating {}", cache.display()))?;
-    let gz = cache.join(format!("colon_{}x{}x{}_s{seed}.nii.gz", DIMS[0], DIMS[1], DIMS[2]));
+    let gz = cache.join(format!("colon_{}x{}x{}_s{seed}.nii.gz", dims[0], dims[1], dims[2]));
     let raw = gz.with_extension("").with_extension("nii");
     if gz.exists() && raw.exists() {
         return Ok(gz);
     }
     eprintln!("generating {} (first use)...", gz.display());
-    let colon = ct_colon(DIMS, FILL, seed)?;
+    let colon = ct_colon(dims, FILL, seed)?;
     let (dims, index_to_world) = (colon.dims, colon.index_to_world);
     let volume = Volume {
         dims,
