@@ -415,8 +415,7 @@ pub(crate) fn affine_fault(m: &[[f64; 4]; 3]) -> Option<&'static str> {
     let norm = |v: [f64; 3]| (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
     let (a, b, c) = (col(0), col(1), col(2));
     let scale = norm(a) * norm(b) * norm(c);
-    let det = a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0])
-        + a[2] * (b[0] * c[1] - b[1] * c[0]);
+    let det = crate::volume::det3([a, b, c]);
     if !scale.is_finite() || !det.is_finite() {
         return Some("axes too long to measure");
     }

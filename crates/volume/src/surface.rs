@@ -17,6 +17,7 @@ use lumen_mesh::Mesh;
 use rayon::prelude::*;
 
 use crate::select::{Selection, Side};
+use crate::volume::det3;
 use crate::{ScalarType, Volume, VolumeError};
 
 /// Grid planes per slab: enough slabs for the threads to share, few enough that the planes
@@ -45,10 +46,7 @@ pub fn surface(volume: &Volume, selection: &Selection) -> Result<Mesh, VolumeErr
     let table = TetTable::new();
     let tets = TetTable::tets();
     let m = &volume.index_to_world;
-    let det = m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1])
-        - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
-        + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
-    let flip = det < 0.0;
+    let flip = det3([0, 1, 2].map(|r| [m[r][0], m[r][1], m[r][2]])) < 0.0;
     let slabs: Vec<(usize, usize)> =
         (0..n[2]).step_by(SLAB).map(|a| (a, (a + SLAB).min(n[2]))).collect();
     let outs: Vec<SlabOut> =

@@ -266,3 +266,11 @@ impl Volume {
         [0, 1, 2].map(|c| (m[0][c].powi(2) + m[1][c].powi(2) + m[2][c].powi(2)).sqrt())
     }
 }
+
+/// The determinant of a 3 x 3 matrix (rows or columns alike): its sign is the handedness of
+/// the axes, its size their volume.
+pub(crate) fn det3(m: [[f64; 3]; 3]) -> f64 {
+    m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1])
+        - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
+        + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0])
+}

@@ -4,6 +4,8 @@
 //! The formulas are nifti1.h's ("Method 2") and nifti1_io.c's `nifti_quatern_to_mat44` and
 //! `nifti_mat44_to_quatern`.
 
+use crate::volume::det3;
+
 /// A qform's parameters.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct Qform {
@@ -63,7 +65,7 @@ impl Qform {
             }
         }
         let mut r = polar(r);
-        let qfac = if det(&r) > 0.0 { 1.0 } else { -1.0 };
+        let qfac = if det3(r) > 0.0 { 1.0 } else { -1.0 };
         if qfac < 0.0 {
             for row in &mut r {
                 row[2] = -row[2];
@@ -95,18 +97,12 @@ impl Qform {
     }
 }
 
-fn det(m: &[[f64; 3]; 3]) -> f64 {
-    m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1])
-        - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
-        + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0])
-}
-
 /// The orthogonal matrix nearest `m` (its polar factor), by Newton's iteration
 /// X <- (X + X^-T) / 2, which converges in a few steps from unit columns.
 fn polar(m: [[f64; 3]; 3]) -> [[f64; 3]; 3] {
     let mut x = m;
     for _ in 0..50 {
-        let d = det(&x);
+        let d = det3(x);
         if d.abs() < 1e-12 {
             return x;
         }
