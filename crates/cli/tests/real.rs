@@ -3,7 +3,9 @@
 
 use glam::DVec3;
 use lumen_centerline::{extract, extract_tree, CenterlineTree, Method, Options};
-use lumen_test_fixtures::{nearest_on, point_triangle_distance, real_file as real};
+use lumen_test_fixtures::{
+    mean_offset_in_radii, nearest_on, point_triangle_distance, real_file as real,
+};
 
 #[test]
 fn open_descending_colon_extracts_with_both_methods() {
@@ -254,23 +256,8 @@ fn aorta_bifurcation_follows_vmtks_centerline() {
         assert_eq!((tree.len(), tree.junctions.len()), (3, 1), "{name}");
         check_tree(&mesh, &tree);
         let Some(lines) = &vmtk else { continue };
-        let ends: Vec<(DVec3, f64)> = lines
-            .iter()
-            .flat_map(|l| [l[0], *l.last().unwrap()])
-            .map(|(e, r)| (DVec3::from(e), r))
-            .collect();
-        let junction = DVec3::from(tree.junctions[0].point);
-        let (mut sum, mut count) = (0.0, 0);
-        for p in tree.branches.iter().flat_map(|b| b.points.iter()).map(|&p| DVec3::from(p)) {
-            let (d, r, beyond) = nearest_on(lines, p.to_array());
-            let near_end = ends.iter().any(|&(e, re)| p.distance(e) < re);
-            if beyond || near_end || p.distance(junction) < 2.0 * r {
-                continue;
-            }
-            sum += d / r;
-            count += 1;
-        }
-        let mean = sum / count as f64;
+        let points = tree.branches.iter().flat_map(|b| b.points.iter().copied());
+        let (mean, count) = mean_offset_in_radii(lines, points, tree.junctions[0].point);
         assert!(count > 20 && mean <= 0.10, "{name}: mean {mean} of VMTK's radius over {count}");
     }
 }

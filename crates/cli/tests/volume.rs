@@ -31,6 +31,25 @@ fn rows(path: &Path) -> Vec<Vec<f64>> {
     text.lines().skip(1).map(|l| l.split(',').map(|v| v.parse().unwrap()).collect()).collect()
 }
 
+fn read_json(path: &Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+}
+
+/// A helix phantom at 0.8 mm, one label.
+fn coarse_helix(volume: &Path) {
+    ok(&lumen(&[
+        "synth",
+        "helix",
+        "--triangles",
+        "2000",
+        "--volume",
+        s(volume),
+        "--spacing",
+        "0.8",
+        "-q",
+    ]));
+}
+
 fn truth(path: &Path) -> Truth {
     let rows = rows(path);
     Truth::from_points(
@@ -166,17 +185,7 @@ fn a_batch_mixes_meshes_and_volumes() {
     let dir = scratch("mixed");
     std::fs::create_dir_all(&dir).unwrap();
     let volume = dir.join("tube.nii.gz");
-    ok(&lumen(&[
-        "synth",
-        "helix",
-        "--triangles",
-        "2000",
-        "--volume",
-        s(&volume),
-        "--spacing",
-        "0.8",
-        "-q",
-    ]));
+    coarse_helix(&volume);
     ok(&lumen(&["synth", "helix", "--triangles", "4000", "-o", s(&dir.join("mesh.ply")), "-q"]));
     let out_dir = scratch("mixed_out");
     let out = ok(&lumen(&["extract", s(&dir), "--out-dir", s(&out_dir), "--json"]));
@@ -194,26 +203,14 @@ fn a_batch_mixes_meshes_and_volumes() {
 fn outputs_name_the_volumes_frame() {
     for (ext, frame) in [("nii.gz", "RAS"), ("mha", "LPS")] {
         let volume = scratch(&format!("frame.{ext}"));
-        ok(&lumen(&[
-            "synth",
-            "helix",
-            "--triangles",
-            "2000",
-            "--volume",
-            s(&volume),
-            "--spacing",
-            "0.8",
-            "-q",
-        ]));
+        coarse_helix(&volume);
         let json = scratch("frame.json");
         ok(&lumen(&["extract", s(&volume), "-o", s(&json), "-q"]));
-        let v: serde_json::Value =
-            serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+        let v = read_json(&json);
         assert_eq!(v["summary"]["frame"], frame);
         let markups = scratch("frame.mrk.json");
         ok(&lumen(&["extract", s(&volume), "-o", s(&markups), "-q"]));
-        let v: serde_json::Value =
-            serde_json::from_str(&std::fs::read_to_string(&markups).unwrap()).unwrap();
+        let v = read_json(&markups);
         assert_eq!(v["markups"][0]["coordinateSystem"], frame);
         let vtp = scratch("frame.vtp");
         ok(&lumen(&["extract", s(&volume), "-o", s(&vtp), "-q"]));
@@ -226,8 +223,7 @@ fn outputs_name_the_volumes_frame() {
         ok(&lumen(&["surface", s(&volume), "-o", s(&surface), "-q"]));
         let markups = scratch("frame_surface.mrk.json");
         ok(&lumen(&["extract", s(&surface), "-o", s(&markups), "-q"]));
-        let text = std::fs::read_to_string(&markups).unwrap();
-        let v: serde_json::Value = serde_json::from_str(&text).unwrap();
+        let v = read_json(&markups);
         assert_eq!(v["markups"][0]["coordinateSystem"], frame);
         // `render` reads the volume too.
         let png = scratch("frame.png");
@@ -239,13 +235,11 @@ fn outputs_name_the_volumes_frame() {
     ok(&lumen(&["synth", "helix", "--triangles", "2000", "-o", s(&mesh), "-q"]));
     let json = scratch("frame_mesh.json");
     ok(&lumen(&["extract", s(&mesh), "-o", s(&json), "-q"]));
-    let v: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    let v = read_json(&json);
     assert!(v["summary"]["frame"].is_null());
     let markups = scratch("frame_mesh.mrk.json");
     ok(&lumen(&["extract", s(&mesh), "-o", s(&markups), "-q"]));
-    let text = std::fs::read_to_string(&markups).unwrap();
-    let v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let v = read_json(&markups);
     assert_eq!(v["markups"][0]["coordinateSystem"], "LPS");
 }
 
@@ -268,8 +262,7 @@ fn a_y_phantom_extracts_as_a_tree() {
     ]));
     let json = scratch("y.json");
     ok(&lumen(&["extract", s(&volume), "-o", s(&json), "-q"]));
-    let v: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    let v = read_json(&json);
     let summary = &v["summary"];
     assert_eq!(
         (summary["branch_count"].as_u64(), summary["junction_count"].as_u64()),
@@ -282,17 +275,7 @@ fn a_y_phantom_extracts_as_a_tree() {
 #[test]
 fn render_mirrors_a_centerline_of_the_other_frame() {
     let volume = scratch("mirror.mha");
-    ok(&lumen(&[
-        "synth",
-        "helix",
-        "--triangles",
-        "2000",
-        "--volume",
-        s(&volume),
-        "--spacing",
-        "0.8",
-        "-q",
-    ]));
+    coarse_helix(&volume);
     let mut pictures = Vec::new();
     for frame in ["lps", "ras"] {
         // One file name, so that the captions match.

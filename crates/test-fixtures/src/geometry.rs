@@ -222,6 +222,30 @@ pub fn nearest_on(lines: &[Vec<([f64; 3], f64)>], p: [f64; 3]) -> (f64, f64, boo
     best
 }
 
+/// The mean distance of `points` from `lines` in the lines' local radii, and how many points
+/// it is over: those beyond a line's end or within its radius of one (another program's
+/// centerline stops short of the caps), and those within two radii of `junction`, are left
+/// out.
+pub fn mean_offset_in_radii(
+    lines: &[Vec<([f64; 3], f64)>],
+    points: impl IntoIterator<Item = [f64; 3]>,
+    junction: [f64; 3],
+) -> (f64, usize) {
+    let dist = |a: [f64; 3], b: [f64; 3]| (0..3).map(|k| (a[k] - b[k]).powi(2)).sum::<f64>().sqrt();
+    let ends: Vec<([f64; 3], f64)> = lines.iter().flat_map(|l| [l[0], l[l.len() - 1]]).collect();
+    let (mut sum, mut count) = (0.0, 0);
+    for p in points {
+        let (d, r, beyond) = nearest_on(lines, p);
+        let near_end = ends.iter().any(|&(e, re)| dist(p, e) < re);
+        if beyond || near_end || dist(p, junction) < 2.0 * r {
+            continue;
+        }
+        sum += d / r;
+        count += 1;
+    }
+    (sum / count as f64, count)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -10,7 +10,7 @@
 //! never a skip: [`midline`] returns an error that the test turns into a failure.
 //!
 //! [`SurfaceDistance`] and [`voxelize_surface`] are slow, obvious geometry to check meshes
-//! and volumes against.
+//! and volumes against; [`AllocationProbe`] bounds what a reader allocates.
 //!
 //! ```no_run
 //! let Some(path) = lumen_test_fixtures::real_file("gmsh_cerebral_tree.ply") else { return };
@@ -21,10 +21,14 @@
 
 #![deny(missing_docs)]
 
+mod allocation;
 mod geometry;
 mod midline;
 mod real;
 
-pub use geometry::{nearest_on, point_triangle_distance, voxelize_surface, SurfaceDistance};
+pub use allocation::{largest_allocation, AllocationProbe};
+pub use geometry::{
+    mean_offset_in_radii, nearest_on, point_triangle_distance, voxelize_surface, SurfaceDistance,
+};
 pub use midline::{midline, parse_midline};
 pub use real::{real_data_dir, real_data_required, real_file, skip};

@@ -17,6 +17,9 @@ use lumen_volume::{
 use VolumeError as E;
 use VolumeFormat::{MetaImage, Nifti as Nii, Nrrd};
 
+#[path = "../../../fuzz/fuzz_targets/volume_checks.rs"]
+mod volume_checks;
+
 fn read(bytes: &[u8], format: VolumeFormat) -> Result<Volume, VolumeError> {
     read_volume_bytes(bytes, format, &ReadOptions::default())
 }
@@ -549,8 +552,8 @@ fn pixdim_product_underflows() {
     assert_eq!(header_line(&err(h.as_bytes(), Nrrd)), 5);
 }
 
-/// Every file in `fuzz/regressions/<target>/` (crashes the fuzzers found, once fixed) reads
-/// without panicking.
+/// Every file in `fuzz/regressions/<target>/` (crashes the fuzzers found, once fixed) keeps
+/// the fuzz targets' invariants.
 #[test]
 fn fuzz_regressions_replay() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fuzz/regressions");
@@ -559,17 +562,12 @@ fn fuzz_regressions_replay() {
         // A target without findings has no folder.
         let Ok(entries) = std::fs::read_dir(root.join(target)) else { continue };
         for entry in entries {
-            let path = entry.unwrap().path();
-            let bytes = std::fs::read(&path).unwrap();
-            // Refused, or a volume whose data fits its grid and whose matrix is finite.
-            if let Ok(v) = read(&bytes, format) {
-                assert_eq!(v.voxel_count(), v.data.voxels(), "{}", path.display());
-                assert!(
-                    v.index_to_world.iter().flatten().all(|c| c.is_finite()),
-                    "{}",
-                    path.display()
-                );
-            }
+            let bytes = std::fs::read(entry.unwrap().path()).unwrap();
+            let most = match format {
+                Nii => volume_checks::nifti_bound(&bytes),
+                _ => volume_checks::text_format_bound(&bytes),
+            };
+            volume_checks::check(&bytes, format, most);
             replayed += 1;
         }
     }

@@ -4,7 +4,9 @@
 
 use lumen_centerline::{extract_tree, Options};
 use lumen_mesh::{Diagnosis, Topology};
-use lumen_test_fixtures::{nearest_on, real_file, voxelize_surface, SurfaceDistance};
+use lumen_test_fixtures::{
+    mean_offset_in_radii, nearest_on, real_file, voxelize_surface, SurfaceDistance,
+};
 use lumen_volume::{read_volume, surface, Frame, ReadOptions, Selection, Side, Volume, VoxelData};
 
 /// VMTK meshed the grid without its direction matrix (`TransformMatrix = -1 0 0 0 -1 0 0 0
@@ -58,20 +60,8 @@ fn vmtk_level_set_meshes_as_vmtks_surface_and_centerline() {
                 .collect()
         })
         .collect();
-    let ends: Vec<([f64; 3], f64)> = lines.iter().flat_map(|l| [l[0], l[l.len() - 1]]).collect();
-    let dist = |a: [f64; 3], b: [f64; 3]| (0..3).map(|k| (a[k] - b[k]).powi(2)).sum::<f64>().sqrt();
-    let junction = tree.junctions[0].point;
-    let (mut sum, mut count) = (0.0, 0);
-    for p in tree.branches.iter().flat_map(|b| b.points.iter().copied()) {
-        let (d, r, beyond) = nearest_on(&lines, p);
-        let near_end = ends.iter().any(|&(e, re)| dist(p, e) < re);
-        if beyond || near_end || dist(p, junction) < 2.0 * r {
-            continue;
-        }
-        sum += d / r;
-        count += 1;
-    }
-    let mean = sum / count as f64;
+    let points = tree.branches.iter().flat_map(|b| b.points.iter().copied());
+    let (mean, count) = mean_offset_in_radii(&lines, points, tree.junctions[0].point);
     assert!(count > 20 && mean <= 0.10, "mean {mean} of VMTK's radius over {count} points");
 }
 

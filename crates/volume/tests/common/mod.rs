@@ -1,52 +1,26 @@
 //! Shared by the integration tests: an allocation probe, so a test can bound the largest
 //! allocation a reader makes; files built byte by byte (`files`); scratch folders.
 
-#![allow(dead_code)]
+// Each test binary uses part of this.
+#![allow(dead_code, unused_imports)]
 
 pub mod files;
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
 use std::path::PathBuf;
 
 use lumen_volume::VolumeError;
 
-struct Probe;
-
-thread_local! {
-    static LARGEST: Cell<usize> = const { Cell::new(0) };
-}
-
-unsafe impl GlobalAlloc for Probe {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        let _ = LARGEST.try_with(|l| l.set(l.get().max(layout.size())));
-        // SAFETY: forwarded unchanged to the system allocator.
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn alloc_zeroed(&self, layout: Layout) -> *mut u8 {
-        let _ = LARGEST.try_with(|l| l.set(l.get().max(layout.size())));
-        // SAFETY: as above.
-        unsafe { System.alloc_zeroed(layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        let _ = LARGEST.try_with(|l| l.set(l.get().max(new_size)));
-        // SAFETY: as above.
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        // SAFETY: as above.
-        unsafe { System.dealloc(ptr, layout) }
-    }
-}
-
 #[global_allocator]
-static PROBE: Probe = Probe;
+static PROBE: lumen_test_fixtures::AllocationProbe = lumen_test_fixtures::AllocationProbe;
 
-/// Runs `f` and returns its result with the largest allocation it made.
-pub fn largest_allocation<T>(f: impl FnOnce() -> T) -> (T, usize) {
-    LARGEST.with(|l| l.set(0));
-    let out = f();
-    (out, LARGEST.with(|l| l.get()))
+pub use lumen_test_fixtures::largest_allocation;
+
+/// The bounds the tests put on `largest_allocation` mean something only while the probe is
+/// this binary's allocator.
+#[test]
+fn the_probe_sees_an_allocation() {
+    let (v, largest) = largest_allocation(|| vec![1u8; 1 << 20]);
+    assert_eq!((v.len(), largest), (1 << 20, 1 << 20));
 }
 
 /// The error inside any [`VolumeError::File`] wrappers.
