@@ -102,17 +102,21 @@ pub(crate) fn front_tree(
             // Earlier vertices link only below themselves, so `i` starts as a root; `root`
             // follows its tree's root as it is joined to others.
             let mut root = local;
+            // The level before is counted without a branch: whether a neighbour is in it is
+            // a coin toss.
+            let (mut lo, mut hi) = (NONE, 0);
             topology.for_each_neighbour(queue[i as usize], |w| {
                 let j = pos[w.idx()];
-                if j >= a && j < i {
+                let earlier = j.wrapping_sub(before) < a - before;
+                lo = lo.min(if earlier { j } else { NONE });
+                hi = hi.max(if earlier { j } else { 0 });
+                if j.wrapping_sub(a) < i - a {
                     let other = find(dsu, j - a);
                     dsu[root.max(other) as usize] = root.min(other);
                     root = root.min(other);
-                } else if j < a && j >= before {
-                    let u = &mut up[local as usize];
-                    *u = (u.0.min(j), if u.0 == NONE { j } else { u.1.max(j) });
                 }
             });
+            up[local as usize] = (lo, if lo == NONE { 0 } else { hi });
         }
         // Roots as global positions, for the pass below.
         for x in dsu.iter_mut() {
@@ -136,8 +140,14 @@ pub(crate) fn front_tree(
                 node_at[i as usize] = node_at[root as usize];
             }
         }
-        // Counting sort of the level's vertices by node.
+        // Counting sort of the level's vertices by node; a level in one piece (the common
+        // case) is already sorted.
         let count = (node_level.len() as u32 - first) as usize;
+        if count == 1 {
+            node_start.push(a);
+            members[a as usize..b as usize].copy_from_slice(&queue[a as usize..b as usize]);
+            continue;
+        }
         let mut starts = vec![0u32; count + 1];
         for i in a..b {
             starts[(node_at[i as usize] - first) as usize + 1] += 1;

@@ -100,14 +100,13 @@ pub(crate) fn cut_polygon_edges(
         if t[entry.corner() as usize] != u {
             (u, v, pu, pv, du, dv) = (v, u, pv, pu, dv, du);
         }
-        let twins = [0, 1, 2].map(|c| topology.twin(HalfEdgeId(3 * f as u32 + c)));
         let w = t[(entry.corner() as usize + 2) % 3];
         let pw = pos(w);
         let dw = plane.side(pw);
         // The plane leaves the face through v -> w, or else through w -> u.
         let through_vw = (dw >= 0.0) == (du >= 0.0);
         let exit = if through_vw { entry.next() } else { entry.next().next() };
-        let twin = twins[exit.corner() as usize];
+        let twin = topology.twin(mesh, exit);
         if twin.is_none() || points.len() > max_faces {
             return None;
         }

@@ -124,7 +124,7 @@ fn flipped_edges(mesh: &Mesh, topology: &Topology) -> Vec<[VertexId; 2]> {
         .into_par_iter()
         .map(HalfEdgeId)
         .filter_map(|h| {
-            let t = topology.twin(h);
+            let t = topology.twin(mesh, h);
             (!t.is_none() && h < t && source(h) == source(t)).then(|| {
                 let (a, b) = (source(h), source(h.next()));
                 [VertexId(a.min(b)), VertexId(a.max(b))]
@@ -156,7 +156,7 @@ fn non_manifold_vertices(mesh: &Mesh, topology: &Topology) -> Vec<VertexId> {
             }
             for (i, &h) in around.iter().enumerate() {
                 for e in [h, h.prev()] {
-                    let t = topology.twin(e);
+                    let t = topology.twin(mesh, e);
                     if t.is_none() {
                         continue;
                     }
@@ -187,7 +187,7 @@ fn components(mesh: &Mesh, topology: &Topology) -> Vec<ComponentSummary> {
         faces[c as usize] += 1;
         for corner in 0..3 {
             // Each edge's k half-edges count 1/k each.
-            let k = topology.edge_face_count(HalfEdgeId::new(f, corner)).max(1);
+            let k = topology.edge_face_count(mesh, HalfEdgeId::new(f, corner)).max(1);
             edges[c as usize] += 1.0 / k as f64;
         }
     }

@@ -118,8 +118,8 @@ fn assert_matches_reference(mesh: &Mesh) {
     let r = reference(mesh);
     for h in 0..mesh.triangles.len() as u32 * 3 {
         let h = HalfEdgeId(h);
-        assert_eq!(topo.edge_face_count(h), r.edge_faces[h.idx()].min(255), "faces on {h}");
-        assert_eq!(topo.twin(h), r.twins[h.idx()], "twin of {h}");
+        assert_eq!(topo.edge_face_count(mesh, h), r.edge_faces[h.idx()].min(255), "faces on {h}");
+        assert_eq!(topo.twin(mesh, h), r.twins[h.idx()], "twin of {h}");
     }
     let loops: Vec<Vec<u32>> =
         topo.boundary_loops().iter().map(|l| l.iter().map(|v| v.0).collect()).collect();
@@ -195,7 +195,7 @@ fn three_faces_on_an_edge_are_reported_not_linked() {
     let mesh = Mesh { positions, triangles: vec![[0, 1, 2], [1, 0, 3], [0, 1, 4]] };
     let topo = Topology::build(&mesh).unwrap();
     assert_eq!(topo.non_manifold_edges(), &[[VertexId(0), VertexId(1)]]);
-    assert_eq!(topo.twin(HalfEdgeId(0)), HalfEdgeId::NONE);
+    assert_eq!(topo.twin(&mesh, HalfEdgeId(0)), HalfEdgeId::NONE);
 }
 
 #[test]

@@ -11,12 +11,13 @@ use lumen_io::{read_mesh, write_centerline, InputCounts};
 use lumen_mesh::Topology;
 use lumen_synth::{colon, ColonParams};
 
-use super::bench_volume;
+use super::{bench_baseline, bench_volume};
 
 /// Arguments of `lumen bench`.
 #[derive(clap::Args)]
 #[command(after_help = "Examples:\n  lumen bench\n  lumen bench --triangles 4000000 --runs 7\n  \
-                        lumen bench --volume --runs 5 --kimimaro /path/to/venv/bin/python")]
+                        lumen bench --volume --runs 5 --kimimaro /path/to/venv/bin/python\n  \
+                        lumen bench --baseline ../lumen-8120c6c/target/release/lumen --runs 11")]
 pub struct Args {
     /// Triangles of the colon-like mesh.
     #[arg(long, default_value_t = 1_000_000)]
@@ -44,6 +45,12 @@ pub struct Args {
     /// kimimaro and nibabel installed).
     #[arg(long, value_name = "PYTHON", requires = "volume")]
     kimimaro: Option<PathBuf>,
+    /// Compare this build with another `lumen` program (say the build of an older commit):
+    /// whole-process times of both, interleaved, on 1M colons (both methods), a 150k colon,
+    /// and this build's STL / PLY, 4M / 1M, closed / open and Y / colon ratios, with peak
+    /// memory per triangle.
+    #[arg(long, value_name = "LUMEN", conflicts_with = "volume")]
+    baseline: Option<PathBuf>,
     /// Measure an existing volume (used for the child process).
     #[arg(long, hide = true)]
     measure_volume: Option<PathBuf>,
@@ -55,6 +62,9 @@ pub fn run(args: Args) -> Result<()> {
     }
     if let Some(volume) = &args.measure_volume {
         return bench_volume::measure(volume);
+    }
+    if let Some(baseline) = &args.baseline {
+        return bench_baseline::run(baseline, &args.cache, args.runs);
     }
     if args.volume {
         let kimimaro = args.kimimaro.as_deref();

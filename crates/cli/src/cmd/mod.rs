@@ -2,6 +2,7 @@
 
 pub mod batch;
 pub mod bench;
+mod bench_baseline;
 mod bench_volume;
 pub mod check;
 pub mod extract;

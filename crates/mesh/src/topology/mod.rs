@@ -1,7 +1,8 @@
 //! Mesh topology, built once from the index buffer.
 //!
 //! - [`vertex_half_edges`]: vertex to outgoing half-edges (and so to faces), a counting sort.
-//! - [`twins`]: twin of each half-edge and the number of faces on its edge.
+//! - [`twins`]: the edges counted (external, non-manifold), and the twin of a half-edge
+//!   found in its origin's run when asked.
 //! - [`boundary_loops`]: external edges chained into ordered vertex cycles.
 //! - [`neighbours`]: vertex adjacency, from the outgoing runs plus what they miss.
 
@@ -21,8 +22,8 @@ use crate::{Csr, FaceId, HalfEdgeId, Mesh, MeshError, VertexId};
 #[derive(Clone, Debug, PartialEq)]
 pub struct Topology {
     vertex_half_edges: vertex_half_edges::VertexRuns,
-    twins: Vec<HalfEdgeId>,
-    edge_faces: Vec<u8>,
+    boundary_half_edges: Vec<HalfEdgeId>,
+    interior_half_edges: usize,
     boundary_loops: Csr<VertexId>,
     vertex_flags: Vec<u8>,
     non_manifold_edges: Vec<[VertexId; 2]>,
@@ -39,16 +40,16 @@ impl Topology {
     pub fn build(mesh: &Mesh) -> Result<Self, MeshError> {
         let degenerate_faces = check_indices(mesh)?;
         let vertex_half_edges = vertex_half_edges::vertex_half_edges(mesh);
-        let twins = twins::twins(&vertex_half_edges, mesh.face_count(), &degenerate_faces);
+        let census = twins::census(&vertex_half_edges);
         let boundary_loops =
-            boundary_loops::boundary_loops(mesh, &vertex_half_edges, &twins.edge_faces);
+            boundary_loops::boundary_loops(mesh, &vertex_half_edges, &census.boundary);
         Ok(Self {
             vertex_half_edges,
-            twins: twins.twins,
-            edge_faces: twins.edge_faces,
+            boundary_half_edges: census.boundary,
+            interior_half_edges: census.interior_half_edges,
             boundary_loops,
-            vertex_flags: twins.vertex_flags,
-            non_manifold_edges: twins.non_manifold,
+            vertex_flags: census.vertex_flags,
+            non_manifold_edges: census.non_manifold,
             degenerate_faces,
         })
     }
@@ -66,23 +67,31 @@ impl Topology {
         self.vertex_half_edges.targets(v.idx())
     }
 
-    /// The twin of `h`: the half-edge of the other face on the same edge, or
-    /// [`HalfEdgeId::NONE`] on a boundary or non-manifold edge.
+    /// The twin of `h` (a half-edge of `mesh`, the mesh this was built from): the half-edge
+    /// of the other face on the same edge, or [`HalfEdgeId::NONE`] on a boundary or
+    /// non-manifold edge or a degenerate face.
+    ///
+    /// Found in the run of `h`'s origin, a few entries: O(degree).
     #[inline]
-    pub fn twin(&self, h: HalfEdgeId) -> HalfEdgeId {
-        self.twins[h.idx()]
+    pub fn twin(&self, mesh: &Mesh, h: HalfEdgeId) -> HalfEdgeId {
+        twins::twin(mesh, &self.vertex_half_edges, h).0
     }
 
-    /// How many faces share the edge of `h` (saturating at 255).
+    /// How many faces share the edge of `h` (0 on a degenerate face).
     #[inline]
-    pub fn edge_face_count(&self, h: HalfEdgeId) -> u32 {
-        self.edge_faces[h.idx()] as u32
+    pub fn edge_face_count(&self, mesh: &Mesh, h: HalfEdgeId) -> u32 {
+        twins::twin(mesh, &self.vertex_half_edges, h).1
     }
 
     /// Whether `h` lies on an external edge: an edge that bounds exactly one triangle.
     #[inline]
     pub fn is_boundary(&self, h: HalfEdgeId) -> bool {
-        self.edge_faces[h.idx()] == 1
+        self.boundary_half_edges.binary_search(&h).is_ok()
+    }
+
+    /// The half-edges of external edges, ascending.
+    pub fn boundary_half_edges(&self) -> &[HalfEdgeId] {
+        &self.boundary_half_edges
     }
 
     /// Boundary loops: each an ordered cycle of external vertices.
@@ -129,15 +138,9 @@ impl Topology {
 
     /// The number of distinct edges (non-degenerate faces only).
     pub fn edge_count(&self) -> usize {
-        let (mut boundary, mut interior) = (0, 0);
-        for &k in &self.edge_faces {
-            match k {
-                1 => boundary += 1,
-                2 => interior += 1,
-                _ => {}
-            }
-        }
-        boundary + interior / 2 + self.non_manifold_edges.len()
+        self.boundary_half_edges.len()
+            + self.interior_half_edges / 2
+            + self.non_manifold_edges.len()
     }
 }
 

@@ -1,61 +1,84 @@
-//! Twin half-edges and the number of faces on each edge, matched within each vertex's run.
+//! Twin half-edges and the number of faces on each edge, matched within each vertex's run:
+//! counted once for the whole mesh, looked up one at a time where asked.
 
 use rayon::prelude::*;
 
 use super::neighbours::SLOW;
-use super::shared_slots::SharedSlots;
-use super::vertex_half_edges::VertexRuns;
-use crate::{FaceId, HalfEdgeId, VertexId};
+use super::vertex_half_edges::{is_degenerate, VertexRuns};
+use crate::{HalfEdgeId, Mesh, VertexId};
 
-/// Twins and face counts per half-edge, and what the build learnt about each vertex.
-pub(crate) struct Twins {
-    /// The twin of each half-edge, or [`HalfEdgeId::NONE`].
-    pub twins: Vec<HalfEdgeId>,
-    /// Faces on each half-edge's edge (saturating at 255; 0 on degenerate faces).
-    pub edge_faces: Vec<u8>,
+/// What one pass over every vertex's run learns about the edges.
+pub(crate) struct Census {
     /// Per vertex, [`SLOW`] where its outgoing targets alone are not its neighbours.
     pub vertex_flags: Vec<u8>,
+    /// The half-edges of external edges (one face), ascending.
+    pub boundary: Vec<HalfEdgeId>,
     /// Edges with three or more faces, as ascending vertex pairs, sorted and deduplicated.
     pub non_manifold: Vec<[VertexId; 2]>,
+    /// Half-edges whose edge has exactly two faces.
+    pub interior_half_edges: usize,
 }
 
-/// For every half-edge: its twin and how many faces share its edge.
-///
-/// An edge with one face is a boundary (external) edge. An edge with three or more faces is
-/// non-manifold: its half-edges get no twin rather than an arbitrary one.
+/// The twin of `h`, leaving `v` for `w`, and how many faces share its edge, from `v`'s run.
 ///
 /// Each vertex's run lists, per face at the vertex, the half-edge leaving it (to `target`)
 /// and, through `prev`, the half-edge of the same face coming in. So every half-edge on an
-/// edge `{v, w}` is in `v`'s run: those `v -> w` as targets, those `w -> v` as prevs. Matching
-/// within the run reads one contiguous slice per vertex; looking each twin up in the other
-/// vertex's run instead cost twice as much, in cache misses.
-pub(crate) fn twins(out: &VertexRuns, faces: usize, degenerate: &[FaceId]) -> Twins {
-    const BLOCK: usize = 4096;
-    let n = 3 * faces;
-    let nv = out.len();
-    // Uninitialised: the runs cover every corner of every non-degenerate face once, and the
-    // degenerate faces are written here first.
-    let mut twins: Vec<HalfEdgeId> = Vec::with_capacity(n);
-    let mut edge_faces: Vec<u8> = Vec::with_capacity(n);
-    let (twin_slots, face_slots) =
-        (SharedSlots::new(twins.as_mut_ptr()), SharedSlots::new(edge_faces.as_mut_ptr()));
-    for f in degenerate {
-        for c in 0..3 {
-            let h = 3 * f.idx() + c;
-            // SAFETY: h < n (the capacity); degenerate faces' corners are in no run, so no
-            // other write touches these slots.
-            unsafe {
-                twin_slots.write(h, HalfEdgeId::NONE);
-                face_slots.write(h, 0);
-            }
-        }
+/// edge `{v, w}` is in `v`'s run: those `v -> w` as targets, those `w -> v` as prevs. An
+/// edge with three or more faces is non-manifold: its half-edges get no twin rather than an
+/// arbitrary one. Two faces whose half-edges run the same way (faces that disagree on
+/// orientation) are each other's twins.
+#[inline]
+pub(crate) fn twin_in_run(
+    out: &VertexRuns,
+    v: usize,
+    w: VertexId,
+    h: HalfEdgeId,
+) -> (HalfEdgeId, u32) {
+    let (targets, prevs, half_edges) = (out.targets(v), out.prevs(v), out.half_edges(v));
+    let same = targets.iter().filter(|&&t| t == w).count() as u32;
+    let back = prevs.iter().filter(|&&p| p == w).count() as u32;
+    let matched = |keys: &[VertexId], skip: HalfEdgeId| {
+        keys.iter()
+            .zip(half_edges)
+            .find(|&(&k, &g)| k == w && g != skip)
+            .map_or(HalfEdgeId::NONE, |(_, &g)| g)
+    };
+    let faces = same + back;
+    let twin = match (faces, back) {
+        // The face's half-edge coming in from w runs w -> v.
+        (2, 1) => matched(prevs, HalfEdgeId::NONE).prev(),
+        (2, _) => matched(targets, h),
+        _ => HalfEdgeId::NONE,
+    };
+    (twin, faces)
+}
+
+/// [`twin_in_run`] for any half-edge of `mesh`: (NONE, 0) on a degenerate face.
+#[inline]
+pub(crate) fn twin(mesh: &Mesh, out: &VertexRuns, h: HalfEdgeId) -> (HalfEdgeId, u32) {
+    let t = &mesh.triangles[h.face().idx()];
+    if is_degenerate(t) {
+        return (HalfEdgeId::NONE, 0);
     }
+    let c = h.corner() as usize;
+    twin_in_run(out, t[c] as usize, VertexId(t[(c + 1) % 3]), h)
+}
+
+/// Every vertex's run read once, in parallel: which vertices need the slow neighbour walk,
+/// the external and non-manifold edges, the interior ones counted.
+///
+/// Nothing is written per half-edge: a table of twins would be written in half-edge order,
+/// scattered across the vertices' runs, and the centerline needs twins only on the faces its
+/// cuts visit ([`twin`] finds those in the run).
+pub(crate) fn census(out: &VertexRuns) -> Census {
+    const BLOCK: usize = 4096;
+    let nv = out.len();
     let mut vertex_flags = vec![0u8; nv];
-    let mut non_manifold: Vec<[VertexId; 2]> = vertex_flags
+    let found = vertex_flags
         .par_chunks_mut(BLOCK)
         .enumerate()
         .map(|(block, flags)| {
-            let mut non_manifold = Vec::new();
+            let (mut boundary, mut non_manifold, mut interior) = (Vec::new(), Vec::new(), 0);
             for (i, flag) in flags.iter_mut().enumerate() {
                 let v = block * BLOCK + i;
                 let (targets, prevs, half_edges) =
@@ -64,22 +87,17 @@ pub(crate) fn twins(out: &VertexRuns, faces: usize, degenerate: &[FaceId]) -> Tw
                     keys.iter().enumerate().all(|(i, k)| !keys[..i].contains(k))
                 };
                 if distinct(targets) && distinct(prevs) {
-                    // The common case: each edge at v once each way at most, so the twin of
-                    // v -> w is the half-edge w -> v of the face whose prev is w, if any.
+                    // The common case: each edge at v once each way at most, so an edge has
+                    // two faces exactly when its target is also some face's prev.
                     let mut backs = 0;
                     for (&w, &h) in targets.iter().zip(half_edges) {
-                        let (twin, faces) = match prevs.iter().position(|&p| p == w) {
-                            Some(j) => (half_edges[j].prev(), 2),
-                            None => (HalfEdgeId::NONE, 1),
-                        };
-                        backs += usize::from(faces - 1);
-                        // SAFETY: every half-edge has one origin, so its slot is written by
-                        // this vertex only, and it is below n (the capacity).
-                        unsafe {
-                            twin_slots.write(h.idx(), twin);
-                            face_slots.write(h.idx(), faces);
+                        if prevs.contains(&w) {
+                            backs += 1;
+                        } else {
+                            boundary.push(h);
                         }
                     }
+                    interior += backs;
                     // Every prev is among the targets exactly when each target found one;
                     // a prev that is not (a boundary edge, or faces that disagree on
                     // orientation) is a neighbour the targets miss.
@@ -90,45 +108,29 @@ pub(crate) fn twins(out: &VertexRuns, faces: usize, degenerate: &[FaceId]) -> Tw
                 }
                 *flag |= SLOW;
                 for (&w, &h) in targets.iter().zip(half_edges) {
-                    let same = targets.iter().filter(|&&t| t == w).count() as u32;
-                    let back = prevs.iter().filter(|&&p| p == w).count() as u32;
-                    let matched = |keys: &[VertexId], skip: HalfEdgeId| {
-                        keys.iter()
-                            .zip(half_edges)
-                            .find(|&(&k, &g)| k == w && g != skip)
-                            .map_or(HalfEdgeId::NONE, |(_, &g)| g)
-                    };
-                    let faces = same + back;
-                    let twin = match (faces, back) {
-                        // The face's half-edge coming in from w runs w -> v.
-                        (2, 1) => matched(prevs, HalfEdgeId::NONE).prev(),
-                        (2, _) => matched(targets, h),
-                        _ => HalfEdgeId::NONE,
-                    };
-                    // SAFETY: as above.
-                    unsafe {
-                        twin_slots.write(h.idx(), twin);
-                        face_slots.write(h.idx(), faces.min(255) as u8);
-                    }
-                    if faces >= 3 {
-                        let v = VertexId(v as u32);
-                        non_manifold.push([v.min(w), v.max(w)]);
+                    match twin_in_run(out, v, w, h).1 {
+                        1 => boundary.push(h),
+                        2 => interior += 1,
+                        _ => {
+                            let v = VertexId(v as u32);
+                            non_manifold.push([v.min(w), v.max(w)]);
+                        }
                     }
                 }
             }
-            non_manifold
+            (boundary, non_manifold, interior)
         })
-        .reduce(Vec::new, |mut a, b| {
-            a.extend(b);
-            a
-        });
-    // SAFETY: all n slots were written: degenerate faces above, every other corner in the
-    // run of its origin vertex.
-    unsafe {
-        twins.set_len(n);
-        edge_faces.set_len(n);
-    }
+        .reduce(
+            || (Vec::new(), Vec::new(), 0),
+            |mut a, b| {
+                a.0.extend(b.0);
+                a.1.extend(b.1);
+                (a.0, a.1, a.2 + b.2)
+            },
+        );
+    let (mut boundary, mut non_manifold, interior_half_edges) = found;
+    boundary.sort_unstable();
     non_manifold.sort_unstable();
     non_manifold.dedup();
-    Twins { twins, edge_faces, vertex_flags, non_manifold }
+    Census { vertex_flags, boundary, non_manifold, interior_half_edges }
 }
