@@ -87,6 +87,10 @@ fn farthest(
 /// Breadth-first layers from `from`, stepping on no vertex marked in `blocked` (none if it is
 /// empty): the first layer `stop` accepts, or else the last, with its hop count; `None` if
 /// `from` has no vertex left.
+///
+/// One queue cut into layers and filled without a branch, as the sections' front is (see
+/// `sections.rs`): whether a neighbour is new is a coin toss, and this search runs twice on
+/// every closed surface.
 fn layers(
     mesh: &Mesh,
     topology: &Topology,
@@ -94,33 +98,39 @@ fn layers(
     blocked: &[bool],
     stop: impl Fn(&[VertexId]) -> bool,
 ) -> Option<(Vec<VertexId>, usize)> {
-    let mut seen =
-        if blocked.is_empty() { vec![false; mesh.vertex_count()] } else { blocked.to_vec() };
-    let mut layer: Vec<VertexId> = Vec::new();
+    let n = mesh.vertex_count();
+    let mut seen = if blocked.is_empty() { vec![false; n] } else { blocked.to_vec() };
+    // Every vertex enters the queue at most once, plus one scratch slot.
+    let mut queue: Vec<VertexId> = vec![VertexId::NONE; n + 1];
+    let mut len = 0;
     for &v in from {
         if !std::mem::replace(&mut seen[v.idx()], true) {
-            layer.push(v);
+            queue[len] = v;
+            len += 1;
         }
     }
-    if layer.is_empty() {
+    if len == 0 {
         return None;
     }
+    let mut start = 0;
     for hops in 0.. {
-        if stop(&layer) {
-            return Some((layer, hops));
+        let end = len;
+        let layer = &queue[start..end];
+        if stop(layer) {
+            return Some((layer.to_vec(), hops));
         }
-        let mut next = Vec::new();
-        for &v in &layer {
-            topology.for_each_neighbour(v, |w| {
-                if !std::mem::replace(&mut seen[w.idx()], true) {
-                    next.push(w);
-                }
+        for i in start..end {
+            topology.for_each_neighbour(queue[i], |w| {
+                let new = !seen[w.idx()];
+                seen[w.idx()] = true;
+                queue[len] = w;
+                len += new as usize;
             });
         }
-        if next.is_empty() {
-            return Some((layer, hops));
+        if len == end {
+            return Some((queue[start..end].to_vec(), hops));
         }
-        layer = next;
+        start = end;
     }
     unreachable!("a search over finitely many vertices ends")
 }
