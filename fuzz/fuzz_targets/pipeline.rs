@@ -16,10 +16,10 @@ fuzz_target!(|data: &[u8]| {
     let n = mesh.vertex_count() as u32;
     let half_edges = 3 * mesh.face_count() as u32;
     for h in (0..half_edges).map(HalfEdgeId) {
-        let t = topology.twin(h);
+        let t = topology.twin(&mesh, h);
         if t != HalfEdgeId::NONE {
-            assert!(t.0 < half_edges && topology.twin(t) == h, "twins of {h} not mutual");
-            assert_eq!(topology.edge_face_count(h), 2);
+            assert!(t.0 < half_edges && topology.twin(&mesh, t) == h, "twins of {h} not mutual");
+            assert_eq!(topology.edge_face_count(&mesh, h), 2);
         }
     }
     let loop_vertices: usize = topology.boundary_loops().iter().map(|l| l.len()).sum();
@@ -32,7 +32,8 @@ fuzz_target!(|data: &[u8]| {
     }
     let Some((lo, hi)) = mesh.bounding_box() else { return };
     for method in [Method::Paper, Method::Planar] {
-        let Ok(cl) = extract_with_topology(&mesh, &topology, &Options { method, ..Options::default() })
+        let Ok(cl) =
+            extract_with_topology(&mesh, &topology, &Options { method, ..Options::default() })
         else {
             continue;
         };

@@ -29,10 +29,10 @@ fuzz_target!(|data: &[u8]| {
     let topology = Topology::build(&mesh).expect("indices are in range");
     let half_edges = 3 * faces;
     for h in (0..half_edges).map(HalfEdgeId) {
-        let t = topology.twin(h);
-        let count = topology.edge_face_count(h);
+        let t = topology.twin(&mesh, h);
+        let count = topology.edge_face_count(&mesh, h);
         if t != HalfEdgeId::NONE {
-            assert!(t.0 < half_edges && t != h && topology.twin(t) == h, "twins of {h}");
+            assert!(t.0 < half_edges && t != h && topology.twin(&mesh, t) == h, "twins of {h}");
             assert_eq!(count, 2);
         }
         assert!(count as usize <= faces as usize);
@@ -45,7 +45,7 @@ fuzz_target!(|data: &[u8]| {
         (a.min(b), a.max(b))
     };
     for h in (0..half_edges).map(HalfEdgeId) {
-        let t = topology.twin(h);
+        let t = topology.twin(&mesh, h);
         if t != HalfEdgeId::NONE {
             assert_eq!(pair(h), pair(t), "twins of {h} on different edges");
         }
