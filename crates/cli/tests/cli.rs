@@ -354,3 +354,14 @@ fn a_handle_is_reported_and_cut_open() {
     assert_eq!(doc["summary"]["cycles_cut"], 1);
     assert_eq!(doc["summary"]["branch_count"], 1);
 }
+
+#[test]
+fn a_missing_baseline_program_is_a_usage_error_before_any_mesh_is_made() {
+    let cache = scratch("baseline-cache");
+    let out =
+        lumen(&["bench", "--baseline", "/nonexistent/lumen", "--cache", cache.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(stderr.contains("/nonexistent/lumen"), "{stderr}");
+    assert!(!cache.exists(), "the cache was made");
+}
