@@ -2,7 +2,7 @@
 
 use rayon::prelude::*;
 
-use crate::{Components, FaceId, HalfEdgeId, Mesh, Topology, VertexId};
+use crate::{Components, FaceId, Mesh, Topology, VertexId};
 
 /// The problems found in a mesh, each listing the elements at fault (ascending).
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -118,35 +118,44 @@ pub(crate) fn duplicate_faces(mesh: &Mesh) -> Vec<FaceId> {
     out
 }
 
+/// Edges whose two faces both run the same way along them: at the edge's origin the target
+/// appears twice and never as a face's previous corner. Read from each vertex's own run (the
+/// twin of every half-edge would be a lookup in its origin's run each).
 fn flipped_edges(mesh: &Mesh, topology: &Topology) -> Vec<[VertexId; 2]> {
-    let source = |h: HalfEdgeId| mesh.triangles[h.face().idx()][h.corner() as usize];
-    let mut edges: Vec<[VertexId; 2]> = (0..3 * mesh.face_count() as u32)
+    let mut edges: Vec<[VertexId; 2]> = (0..mesh.vertex_count() as u32)
         .into_par_iter()
-        .map(HalfEdgeId)
-        .filter_map(|h| {
-            let t = topology.twin(mesh, h);
-            (!t.is_none() && h < t && source(h) == source(t)).then(|| {
-                let (a, b) = (source(h), source(h.next()));
-                [VertexId(a.min(b)), VertexId(a.max(b))]
-            })
+        .map(VertexId)
+        .flat_map_iter(|v| {
+            let (targets, prevs) = (topology.targets_from(v), topology.prevs_from(v));
+            targets
+                .iter()
+                .enumerate()
+                .filter(move |&(i, w)| {
+                    !targets[..i].contains(w)
+                        && targets.iter().filter(|&t| t == w).count() == 2
+                        && !prevs.contains(w)
+                })
+                .map(move |(_, &w)| [v.min(w), v.max(w)])
         })
         .collect();
     edges.sort_unstable();
     edges
 }
 
-/// Vertices whose faces fall into more than one fan when joined across their shared edges.
+/// Vertices whose faces fall into more than one fan when joined across their shared edges:
+/// two faces at `v` are joined across the edge to `w` when they are its only two faces, and
+/// every face at `v` lists both its edges at `v` in `v`'s run (as target and as prev).
 fn non_manifold_vertices(mesh: &Mesh, topology: &Topology) -> Vec<VertexId> {
     (0..mesh.vertex_count() as u32)
         .into_par_iter()
         .map(VertexId)
         .filter(|&v| {
-            let around = topology.half_edges_from(v);
-            if around.len() < 2 {
+            let (targets, prevs) = (topology.targets_from(v), topology.prevs_from(v));
+            if targets.len() < 2 {
                 return false;
             }
             // A union-find over the few faces around v.
-            let mut parent: Vec<usize> = (0..around.len()).collect();
+            let mut parent: Vec<usize> = (0..targets.len()).collect();
             fn root(parent: &mut [usize], mut i: usize) -> usize {
                 while parent[i] != i {
                     parent[i] = parent[parent[i]];
@@ -154,20 +163,15 @@ fn non_manifold_vertices(mesh: &Mesh, topology: &Topology) -> Vec<VertexId> {
                 }
                 i
             }
-            for (i, &h) in around.iter().enumerate() {
-                for e in [h, h.prev()] {
-                    let t = topology.twin(mesh, e);
-                    if t.is_none() {
-                        continue;
-                    }
-                    if let Some(j) = around.iter().position(|g| g.face() == t.face()) {
-                        let (a, b) = (root(&mut parent, i), root(&mut parent, j));
-                        parent[a] = b;
-                    }
+            for &w in targets.iter().chain(prevs) {
+                let mut on_edge = (0..targets.len()).filter(|&i| targets[i] == w || prevs[i] == w);
+                if let (Some(i), Some(j), None) = (on_edge.next(), on_edge.next(), on_edge.next()) {
+                    let (a, b) = (root(&mut parent, i), root(&mut parent, j));
+                    parent[a] = b;
                 }
             }
             let first = root(&mut parent, 0);
-            (1..around.len()).any(|i| root(&mut parent, i) != first)
+            (1..targets.len()).any(|i| root(&mut parent, i) != first)
         })
         .collect()
 }
@@ -176,24 +180,20 @@ fn components(mesh: &Mesh, topology: &Topology) -> Vec<ComponentSummary> {
     let labels = Components::build(mesh);
     let n = labels.count();
     let (mut faces, mut vertices, mut loops) = (vec![0usize; n], vec![0usize; n], vec![0usize; n]);
-    let mut edges = vec![0.0f64; n];
-    for (f, t) in mesh.triangles.iter().enumerate() {
-        let f = FaceId(f as u32);
+    let mut edges = vec![0i64; n];
+    for t in &mesh.triangles {
         // Degenerate faces (a repeated vertex) are not in the topology.
         if t[0] == t[1] || t[1] == t[2] || t[2] == t[0] {
             continue;
         }
         let Some(c) = labels.of(VertexId(t[0])) else { continue };
         faces[c as usize] += 1;
-        for corner in 0..3 {
-            // Each edge's k half-edges count 1/k each.
-            let k = topology.edge_face_count(mesh, HalfEdgeId::new(f, corner)).max(1);
-            edges[c as usize] += 1.0 / k as f64;
-        }
     }
     for v in (0..mesh.vertex_count() as u32).map(VertexId) {
         if let (true, Some(c)) = (topology.is_used(v), labels.of(v)) {
             vertices[c as usize] += 1;
+            // Each edge once, at its lower end.
+            edges[c as usize] += topology.neighbours(v).filter(|&w| w > v).count() as i64;
         }
     }
     for lp in topology.boundary_loops().iter() {
@@ -203,7 +203,7 @@ fn components(mesh: &Mesh, topology: &Topology) -> Vec<ComponentSummary> {
     }
     let mut out: Vec<ComponentSummary> = (0..n)
         .map(|c| {
-            let euler = vertices[c] as i64 - edges[c].round() as i64 + faces[c] as i64;
+            let euler = vertices[c] as i64 - edges[c] + faces[c] as i64;
             let handles = ((2 - euler - loops[c] as i64) / 2).max(0) as usize;
             ComponentSummary {
                 faces: faces[c],

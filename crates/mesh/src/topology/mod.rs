@@ -67,6 +67,13 @@ impl Topology {
         self.vertex_half_edges.targets(v.idx())
     }
 
+    /// The faces' corners before `v` for the half-edges of [`Topology::half_edges_from`], in
+    /// the same order: the origins of the half-edges coming in to `v`.
+    #[inline]
+    pub fn prevs_from(&self, v: VertexId) -> &[VertexId] {
+        self.vertex_half_edges.prevs(v.idx())
+    }
+
     /// The twin of `h` (a half-edge of `mesh`, the mesh this was built from): the half-edge
     /// of the other face on the same edge, or [`HalfEdgeId::NONE`] on a boundary or
     /// non-manifold edge or a degenerate face.
@@ -87,11 +94,6 @@ impl Topology {
     #[inline]
     pub fn is_boundary(&self, h: HalfEdgeId) -> bool {
         self.boundary_half_edges.binary_search(&h).is_ok()
-    }
-
-    /// The half-edges of external edges, ascending.
-    pub fn boundary_half_edges(&self) -> &[HalfEdgeId] {
-        &self.boundary_half_edges
     }
 
     /// Boundary loops: each an ordered cycle of external vertices.
