@@ -3,7 +3,8 @@
 
 use lumen_mesh::{Csr, Mesh, Topology, VertexId};
 
-use crate::EndSections;
+use crate::sections::sections_avoiding;
+use crate::{EndSections, Sections};
 
 /// The two ends of a closed surface, or the far end of a blind-ended one, from breadth-first
 /// hop counts: the vertex farthest from the boundary loop (one loop), or the two ends of an
@@ -66,9 +67,9 @@ pub(crate) fn hops(
 ) -> Option<usize> {
     let mut goal = vec![false; mesh.vertex_count()];
     to.iter().for_each(|v| goal[v.idx()] = true);
-    let (layer, hops) =
-        layers(mesh, topology, from, blocked, |layer| layer.iter().any(|v| goal[v.idx()]))?;
-    layer.iter().any(|v| goal[v.idx()]).then_some(hops)
+    layers(mesh, topology, from, blocked)
+        .iter()
+        .position(|layer| layer.iter().any(|v| goal[v.idx()]))
 }
 
 /// The vertex a breadth-first search from `from` reaches last (the lowest-numbered of the
@@ -80,57 +81,14 @@ fn farthest(
     from: &[VertexId],
     blocked: &[bool],
 ) -> Option<(VertexId, usize)> {
-    let (layer, hops) = layers(mesh, topology, from, blocked, |_| false)?;
-    layer.iter().copied().min().map(|v| (v, hops))
+    let layers = layers(mesh, topology, from, blocked);
+    let last = layers.len().checked_sub(1)?;
+    layers.as_csr().group(last).iter().copied().min().map(|v| (v, last))
 }
 
-/// Breadth-first layers from `from`, stepping on no vertex marked in `blocked` (none if it is
-/// empty): the first layer `stop` accepts, or else the last, with its hop count; `None` if
-/// `from` has no vertex left.
-///
-/// One queue cut into layers and filled without a branch, as the sections' front is (see
-/// `sections.rs`): whether a neighbour is new is a coin toss, and this search runs twice on
-/// every closed surface.
-fn layers(
-    mesh: &Mesh,
-    topology: &Topology,
-    from: &[VertexId],
-    blocked: &[bool],
-    stop: impl Fn(&[VertexId]) -> bool,
-) -> Option<(Vec<VertexId>, usize)> {
-    let n = mesh.vertex_count();
-    let mut seen = if blocked.is_empty() { vec![false; n] } else { blocked.to_vec() };
-    // Every vertex enters the queue at most once, plus one scratch slot.
-    let mut queue: Vec<VertexId> = vec![VertexId::NONE; n + 1];
-    let mut len = 0;
-    for &v in from {
-        if !std::mem::replace(&mut seen[v.idx()], true) {
-            queue[len] = v;
-            len += 1;
-        }
-    }
-    if len == 0 {
-        return None;
-    }
-    let mut start = 0;
-    for hops in 0.. {
-        let end = len;
-        let layer = &queue[start..end];
-        if stop(layer) {
-            return Some((layer.to_vec(), hops));
-        }
-        for i in start..end {
-            topology.for_each_neighbour(queue[i], |w| {
-                let new = !seen[w.idx()];
-                seen[w.idx()] = true;
-                queue[len] = w;
-                len += new as usize;
-            });
-        }
-        if len == end {
-            return Some((queue[start..end].to_vec(), hops));
-        }
-        start = end;
-    }
-    unreachable!("a search over finitely many vertices ends")
+/// Breadth-first layers from `from`, stepping on no vertex marked in `blocked`: the moving
+/// section's front with no outlet held back.
+fn layers(mesh: &Mesh, topology: &Topology, from: &[VertexId], blocked: &[bool]) -> Sections {
+    let ends = EndSections { inlet: from.to_vec(), outlet: Vec::new() };
+    sections_avoiding(mesh, topology, &ends, blocked)
 }

@@ -1,6 +1,5 @@
 //! An allocation probe, so a test can bound the largest allocation a reader makes. A test
-//! binary installs it with
-//! `#[global_allocator] static PROBE: AllocationProbe = AllocationProbe;`.
+//! binary installs it with [`install_allocation_probe!`](crate::install_allocation_probe).
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
@@ -41,4 +40,20 @@ pub fn largest_allocation<T>(f: impl FnOnce() -> T) -> (T, usize) {
     LARGEST.with(|l| l.set(0));
     let out = f();
     (out, LARGEST.with(|l| l.get()))
+}
+
+/// Makes [`AllocationProbe`] this test binary's allocator, with a test that it sees an
+/// allocation: the bounds put on [`largest_allocation`] mean something only while it is.
+#[macro_export]
+macro_rules! install_allocation_probe {
+    () => {
+        #[global_allocator]
+        static PROBE: $crate::AllocationProbe = $crate::AllocationProbe;
+
+        #[test]
+        fn the_probe_sees_an_allocation() {
+            let (v, largest) = $crate::largest_allocation(|| vec![1u8; 1 << 20]);
+            assert_eq!((v.len(), largest), (1 << 20, 1 << 20));
+        }
+    };
 }

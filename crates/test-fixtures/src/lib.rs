@@ -10,7 +10,8 @@
 //! never a skip: [`midline`] returns an error that the test turns into a failure.
 //!
 //! [`SurfaceDistance`] and [`voxelize_surface`] are slow, obvious geometry to check meshes
-//! and volumes against; [`AllocationProbe`] bounds what a reader allocates.
+//! and volumes against; [`AllocationProbe`] bounds what a reader allocates
+//! ([`install_allocation_probe!`]).
 //!
 //! ```no_run
 //! let Some(path) = lumen_test_fixtures::real_file("gmsh_cerebral_tree.ply") else { return };

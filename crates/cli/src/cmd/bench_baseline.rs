@@ -73,7 +73,7 @@ pub fn run(baseline: &Path, cache: &Path, runs: usize) -> Result<()> {
         ("1M colon seed 2, --method paper", &c2, paper),
         ("150k colon", &small, &[][..]),
     ] {
-        let (a, b) = interleaved(&this, baseline, input, extra, runs)?;
+        let (a, b) = interleaved((&this, input), (baseline, input), extra, runs)?;
         let (ta, tb) = (median_time(&a), median_time(&b));
         println!("  {label:<38} {:>10.1} {:>10.1} {:>8.3}", ms(ta), ms(tb), ratio(ta, tb));
         if rss.is_empty() {
@@ -89,7 +89,7 @@ pub fn run(baseline: &Path, cache: &Path, runs: usize) -> Result<()> {
         ("1M Y bifurcation / 1M colon", &y, &c1, &[]),
     ];
     for (label, a, b, extra) in pairs {
-        let (ra, rb) = interleaved_inputs(&this, a, b, extra, runs)?;
+        let (ra, rb) = interleaved((&this, a), (&this, b), extra, runs)?;
         let (ta, tb) = (median_time(&ra), median_time(&rb));
         println!("  {label:<38} {:>10.1} {:>10.1} {:>8.3}", ms(ta), ms(tb), ratio(ta, tb));
     }
@@ -113,36 +113,19 @@ fn median_time(runs: &[Run]) -> Duration {
     median(runs.iter().map(|r| r.time).collect())
 }
 
-/// `runs` rounds of: this build, then the baseline, on one input.
+/// `runs` rounds of: program `a.0` on input `a.1`, then `b.0` on `b.1`.
 fn interleaved(
-    this: &Path,
-    baseline: &Path,
-    input: &Path,
+    a: (&Path, &Path),
+    b: (&Path, &Path),
     extra: &[&str],
     runs: usize,
 ) -> Result<(Vec<Run>, Vec<Run>)> {
-    let (mut a, mut b) = (Vec::new(), Vec::new());
+    let (mut ra, mut rb) = (Vec::new(), Vec::new());
     for _ in 0..runs.max(1) {
-        a.push(extract(this, input, extra)?);
-        b.push(extract(baseline, input, extra)?);
+        ra.push(extract(a.0, a.1, extra)?);
+        rb.push(extract(b.0, b.1, extra)?);
     }
-    Ok((a, b))
-}
-
-/// `runs` rounds of: this build on `first`, then on `second`.
-fn interleaved_inputs(
-    this: &Path,
-    first: &Path,
-    second: &Path,
-    extra: &[&str],
-    runs: usize,
-) -> Result<(Vec<Run>, Vec<Run>)> {
-    let (mut a, mut b) = (Vec::new(), Vec::new());
-    for _ in 0..runs.max(1) {
-        a.push(extract(this, first, extra)?);
-        b.push(extract(this, second, extra)?);
-    }
-    Ok((a, b))
+    Ok((ra, rb))
 }
 
 /// One `PROGRAM extract INPUT -o OUT.csv --quiet` process.

@@ -3,18 +3,9 @@
 
 use lumen_mesh::Mesh;
 
-#[global_allocator]
-static PROBE: lumen_test_fixtures::AllocationProbe = lumen_test_fixtures::AllocationProbe;
+lumen_test_fixtures::install_allocation_probe!();
 
 pub use lumen_test_fixtures::largest_allocation;
-
-/// The bounds the tests put on `largest_allocation` mean something only while the probe is
-/// this binary's allocator.
-#[test]
-fn the_probe_sees_an_allocation() {
-    let (v, largest) = largest_allocation(|| vec![1u8; 1 << 20]);
-    assert_eq!((v.len(), largest), (1 << 20, 1 << 20));
-}
 
 /// An open tube: `around` vertices per ring, `rings` rings.
 pub fn tube(around: u32, rings: u32) -> Mesh {

@@ -157,6 +157,23 @@ fn endian(h: &Header, scalar: ScalarType, encoding: Encoding) -> Result<Endian, 
 }
 
 /// Which axes are the volume's i, j, k, and how many values each voxel holds.
+/// A per-axis field `key` parsed, if present: one value for each of the `dimension` axes, or
+/// an error at its line naming how many `what` it has.
+fn per_axis<T>(
+    h: &Header,
+    key: &str,
+    what: &str,
+    dimension: usize,
+    parse: impl Fn(&str, u64) -> Result<Vec<T>, VolumeError>,
+) -> Result<Option<Vec<T>>, VolumeError> {
+    let Some(e) = h.get(key) else { return Ok(None) };
+    let v = parse(&e.value, e.line)?;
+    if v.len() != dimension {
+        return Err(error(e.line, format!("{} {what} for dimension {dimension}", v.len())));
+    }
+    Ok(Some(v))
+}
+
 struct Axes {
     spatial: [usize; 3],
     components: u64,
@@ -165,33 +182,10 @@ struct Axes {
 
 impl Axes {
     fn of(h: &Header, sizes: &[u64]) -> Result<Self, VolumeError> {
-        let directions = match h.get("space directions") {
-            Some(e) => {
-                let v = vectors(&e.value, e.line)?;
-                if v.len() != sizes.len() {
-                    return Err(error(
-                        e.line,
-                        format!("{} directions for dimension {}", v.len(), sizes.len()),
-                    ));
-                }
-                Some(v)
-            }
-            None => None,
-        };
-        let kinds = match h.get("kinds") {
-            Some(e) => {
-                let k: Vec<String> =
-                    e.value.split_whitespace().map(|k| k.to_ascii_lowercase()).collect();
-                if k.len() != sizes.len() {
-                    return Err(error(
-                        e.line,
-                        format!("{} kinds for dimension {}", k.len(), sizes.len()),
-                    ));
-                }
-                Some(k)
-            }
-            None => None,
-        };
+        let directions = per_axis(h, "space directions", "directions", sizes.len(), vectors)?;
+        let kinds = per_axis(h, "kinds", "kinds", sizes.len(), |value, _| {
+            Ok(value.split_whitespace().map(|k| k.to_ascii_lowercase()).collect())
+        })?;
         // An axis is spatial unless its direction is `none` or its kind a range kind
         // (list, vector, a colour, a matrix, ...).
         let spatial = |a: usize| {

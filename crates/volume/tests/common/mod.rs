@@ -10,18 +10,9 @@ use std::path::PathBuf;
 
 use lumen_volume::VolumeError;
 
-#[global_allocator]
-static PROBE: lumen_test_fixtures::AllocationProbe = lumen_test_fixtures::AllocationProbe;
+lumen_test_fixtures::install_allocation_probe!();
 
 pub use lumen_test_fixtures::largest_allocation;
-
-/// The bounds the tests put on `largest_allocation` mean something only while the probe is
-/// this binary's allocator.
-#[test]
-fn the_probe_sees_an_allocation() {
-    let (v, largest) = largest_allocation(|| vec![1u8; 1 << 20]);
-    assert_eq!((v.len(), largest), (1 << 20, 1 << 20));
-}
 
 /// The error inside any [`VolumeError::File`] wrappers.
 pub fn inner(e: &VolumeError) -> &VolumeError {
