@@ -34,6 +34,7 @@
 
 mod error;
 mod inflate;
+mod marching_cubes;
 mod metaimage;
 mod nifti;
 mod nrrd;

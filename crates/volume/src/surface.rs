@@ -1,21 +1,22 @@
-//! The selected voxels' surface: marching tetrahedra on the Kuhn split of the voxel-centre
-//! grid, streamed by slabs of planes in parallel, visiting only the selection's bounding box,
-//! and in each plane only each row's span of it (label bytes searched eight at a time).
+//! The selected voxels' surface: marching cubes on the voxel-centre grid (the case table in
+//! [`crate::marching_cubes`]), streamed by slabs of planes in parallel, visiting only the
+//! selection's bounding box, and in each plane only each row's span of it (label bytes
+//! searched eight at a time).
 //!
 //! A label is meshed as the 1/2 level of its indicator averaged over each voxel's 3 x 3 x 3
 //! neighbourhood: the average (a multiple of 1/27) never equals 1/2, so no grid value lies
-//! on the level and the surface is a closed, consistently oriented 2-manifold (the level set
-//! of a piecewise-linear function at a regular value); and its vertices sit between the
+//! on the level, and with the table's faces decided alike from both sides the surface is a
+//! closed, consistently oriented 2-manifold; and its vertices sit between the
 //! voxel centres where the neighbourhood says, not at edge midpoints, which would leave the
 //! staircase of the voxels in the wall. A level set (`--iso`) is meshed as it is, each
 //! vertex interpolated linearly along its grid edge (kept 1% of the edge from its ends, so
 //! no triangle is degenerate). Outside the grid every voxel is outside, so a label touching
 //! the border is closed there.
 
-use lumen_mesh::marching_tets::{Patch, TetTable};
 use lumen_mesh::Mesh;
 use rayon::prelude::*;
 
+use crate::marching_cubes::{edge, CubeTable, PatchVertex};
 use crate::select::{Selection, Side};
 use crate::volume::det3;
 use crate::{ScalarType, Volume, VolumeError};
@@ -43,27 +44,29 @@ pub fn surface(volume: &Volume, selection: &Selection) -> Result<Mesh, VolumeErr
     let origin = [0, 1, 2].map(|a| lo[a] as i64 - 1);
     let n = [0, 1, 2].map(|a| hi[a] - lo[a] + 3);
     let grid = Grid { origin, n };
-    let table = TetTable::new();
-    let tets = TetTable::tets();
+    let table = CubeTable::new();
     let m = &volume.index_to_world;
     let flip = det3([0, 1, 2].map(|r| [m[r][0], m[r][1], m[r][2]])) < 0.0;
     let slabs: Vec<(usize, usize)> =
         (0..n[2]).step_by(SLAB).map(|a| (a, (a + SLAB).min(n[2]))).collect();
     let outs: Vec<SlabOut> =
-        slabs.par_iter().map(|&(a, b)| slab(&sampler, &grid, &table, &tets, flip, a, b)).collect();
+        slabs.par_iter().map(|&(a, b)| slab(&sampler, &grid, &table, flip, a, b)).collect();
 
     let mut start = Vec::with_capacity(outs.len());
     let (mut nv, mut nt) = (0usize, 0usize);
     for o in &outs {
         start.push(nv);
-        nv += o.keys.len();
+        nv += o.keys.len() + o.centres.len();
         nt += o.triangles.len();
     }
     if nv > u32::MAX as usize || nt > (u32::MAX / 3) as usize {
         return Err(VolumeError::TooManyVertices { vertices: nv as u64 });
     }
     let (row, plane) = (8 * n[0] as u64, 8 * (n[0] * n[1]) as u64);
-    let resolve = |key: u64| -> u32 {
+    let resolve = |s: usize, key: u64| -> u32 {
+        if key & CENTRE != 0 {
+            return (start[s] + outs[s].keys.len() + (key & !CENTRE) as usize) as u32;
+        }
         let z = (key / plane) as usize;
         let (s, r) = (z / SLAB, (z % SLAB) * n[1] + (key % plane / row) as usize);
         let o = &outs[s];
@@ -71,9 +74,13 @@ pub fn surface(volume: &Volume, selection: &Selection) -> Result<Mesh, VolumeErr
         let i = within.binary_search(&key).expect("every crossed edge has its vertex");
         (start[s] + o.rows[r] as usize + i) as u32
     };
-    let triangles: Vec<[u32; 3]> =
-        outs.par_iter().flat_map_iter(|o| o.triangles.iter().map(|t| t.map(resolve))).collect();
-    let positions: Vec<[f32; 3]> = outs.into_iter().flat_map(|o| o.positions).collect();
+    let triangles: Vec<[u32; 3]> = outs
+        .par_iter()
+        .enumerate()
+        .flat_map_iter(|(s, o)| o.triangles.iter().map(move |t| t.map(|k| resolve(s, k))))
+        .collect();
+    let positions: Vec<[f32; 3]> =
+        outs.into_iter().flat_map(|o| o.positions.into_iter().chain(o.centres)).collect();
     Ok(Mesh::new(positions, triangles)?)
 }
 
@@ -91,12 +98,17 @@ impl Grid {
     }
 }
 
-/// One slab's vertices (keys ascending, with their positions) and triangles (by key).
+/// Marks a triangle's key as the index of a loop centre in its slab's `centres`.
+const CENTRE: u64 = 1 << 63;
+
+/// One slab's vertices (keys ascending, with their positions), the centres added to loops
+/// (after them), and triangles (by key).
 struct SlabOut {
     keys: Vec<u64>,
     /// Where each grid row's keys start (plane by plane, then one past the last).
     rows: Vec<u32>,
     positions: Vec<[f32; 3]>,
+    centres: Vec<[f32; 3]>,
     triangles: Vec<[u64; 3]>,
 }
 
@@ -105,8 +117,7 @@ struct SlabOut {
 fn slab(
     sampler: &Sampler,
     grid: &Grid,
-    table: &TetTable,
-    tets: &[[u8; 4]; 6],
+    table: &CubeTable,
     flip: bool,
     a: usize,
     b: usize,
@@ -117,6 +128,7 @@ fn slab(
         keys: Vec::new(),
         rows: Vec::new(),
         positions: Vec::new(),
+        centres: Vec::new(),
         triangles: Vec::new(),
     };
     let m = &sampler.volume.index_to_world;
@@ -154,7 +166,7 @@ fn slab(
             let (first, end) = reach(y);
             for x in first..end {
                 let f0 = value(x, y, 0);
-                for dir in 1u8..8 {
+                for dir in [1u8, 2, 4] {
                     let (dx, dy, dz) =
                         ((dir & 1) as usize, (dir >> 1 & 1) as usize, (dir >> 2) as usize);
                     if x + dx >= nx || y + dy >= ny || z + dz >= nz {
@@ -164,8 +176,7 @@ fn slab(
                     if (f0 < 0.0) == (f1 < 0.0) {
                         continue;
                     }
-                    // In f64: the difference of two large f32 values may overflow.
-                    let t = (f0 as f64 / (f0 as f64 - f1 as f64)).clamp(0.01, 0.99);
+                    let t = crossing(f0, f1);
                     let p = [
                         x as f64 + t * dx as f64,
                         y as f64 + t * dy as f64,
@@ -181,32 +192,40 @@ fn slab(
             for y in 0..ny - 1 {
                 let (first, end) = reach(y);
                 for x in first..end.min(nx - 1) {
-                    let mut inside = 0u8;
-                    for c in 0..8 {
-                        inside |= u8::from(value(x + (c & 1), y + (c >> 1 & 1), c >> 2) < 0.0) << c;
-                    }
-                    if inside == 0 || inside == 0xff {
+                    let values: [f32; 8] =
+                        std::array::from_fn(|c| value(x + (c & 1), y + (c >> 1 & 1), c >> 2));
+                    let pattern = (0..8).fold(0u8, |m, c| m | u8::from(values[c] < 0.0) << c);
+                    if pattern == 0 || pattern == 0xff {
                         continue;
                     }
-                    let key = |e: lumen_mesh::marching_tets::CubeEdge| {
-                        let s = e.start as usize;
-                        grid.key(x + (s & 1), y + (s >> 1 & 1), z + (s >> 2), e.dir)
-                    };
-                    let mut push = |t: [u64; 3]| {
-                        out.triangles.push(if flip { [t[0], t[2], t[1]] } else { t });
-                    };
-                    for (tet, corner) in tets.iter().enumerate() {
-                        let mask = (0..4)
-                            .fold(0usize, |m, i| m | ((inside >> corner[i] & 1) as usize) << i);
-                        match table.cases[tet][mask] {
-                            Patch::None => {}
-                            Patch::Tri(es) => push(es.map(key)),
-                            Patch::Quad(es) => {
-                                let k = es.map(key);
-                                push([k[0], k[1], k[2]]);
-                                push([k[0], k[2], k[3]]);
+                    let (tris, centres) = table.entry(pattern, table.decide(pattern, &values));
+                    let first_centre = out.centres.len() as u64;
+                    // A loop filled from its centre: the mean of its vertices.
+                    for &mask in centres {
+                        let (mut sum, mut n) = ([0.0f64; 3], 0.0);
+                        for e in (0..12).filter(|&e| mask >> e & 1 == 1) {
+                            let (s, axis) = edge(e);
+                            let c = [0, 1, 2].map(|a| (s >> a & 1) as usize);
+                            let t = crossing(values[s as usize], values[(s | 1 << axis) as usize]);
+                            let p = [(x + c[0]) as f64, (y + c[1]) as f64, (z + c[2]) as f64];
+                            for a in 0..3 {
+                                sum[a] += p[a] + if a == axis as usize { t } else { 0.0 };
                             }
+                            n += 1.0;
                         }
+                        out.centres.push(world(sum.map(|v| v / n)));
+                    }
+                    let key = |c: PatchVertex| match c {
+                        0..12 => {
+                            let (s, axis) = edge(c as usize);
+                            let s = s as usize;
+                            grid.key(x + (s & 1), y + (s >> 1 & 1), z + (s >> 2), 1 << axis)
+                        }
+                        _ => CENTRE | (first_centre + u64::from(c - 12)),
+                    };
+                    for t in tris {
+                        let k = t.map(key);
+                        out.triangles.push(if flip { [k[0], k[2], k[1]] } else { k });
                     }
                 }
             }
@@ -215,6 +234,13 @@ fn slab(
     }
     out.rows.push(out.keys.len() as u32);
     out
+}
+
+/// Where the field crosses zero along an edge from value `f0` to `f1`, as a fraction of the
+/// edge kept 1% from its ends.
+fn crossing(f0: f32, f1: f32) -> f64 {
+    // In f64: the difference of two large f32 values may overflow.
+    (f0 as f64 / (f0 as f64 - f1 as f64)).clamp(0.01, 0.99)
 }
 
 /// One grid plane's field values and, per row, the half-open range of x holding its inside

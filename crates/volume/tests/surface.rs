@@ -158,7 +158,7 @@ fn voxelized_helix_at_8_voxels_per_radius() {
         ..VoxelGrid::default()
     };
     let err = voxel_tube_error(&truth, &grid);
-    // Measured: 0.28 / 0.63 / 0.86% of r.
+    // Measured: 0.23 / 0.47 / 1.43% of r.
     assert!(err.core.mean <= 0.005 && err.core.p95 <= 0.015 && err.core.max <= 0.03, "{err:?}");
     assert!(err.coverage >= 0.98, "{err:?}");
 }
@@ -172,7 +172,7 @@ fn voxelized_helix_at_4_voxels_per_radius() {
     let grid =
         VoxelGrid { spacing: [1.25, 1.1, 1.2], oblique_degrees: 30.0, ..VoxelGrid::default() };
     let err = voxel_tube_error(&truth, &grid);
-    // Measured: 1.05 / 2.22 / 3.03% of r.
+    // Measured: 1.04 / 2.18 / 3.05% of r.
     assert!(err.core.mean <= 0.015 && err.core.p95 <= 0.04 && err.core.max <= 0.08, "{err:?}");
     assert!(err.coverage >= 0.98, "{err:?}");
 }
@@ -187,7 +187,7 @@ fn voxelized_colon_at_8_voxels_per_radius() {
     let err = voxel_tube_error(&truth, &grid);
     // The accuracy issue's colon limits (mean 1%, p95 3%, max 5% of r), not the volume
     // issue's 0.5 / 1.5 / 3%: the meshed colon itself is at 0.6-0.9% mean, its folds tilting
-    // the cuts' tangent. Measured here: 0.85 / 1.95 / 4.35% (seed 2).
+    // the cuts' tangent. Measured here: 0.90 / 2.08 / 2.51% (seed 2).
     assert!(err.core.mean <= 0.01 && err.core.p95 <= 0.03 && err.core.max <= 0.05, "{err:?}");
 }
 
@@ -232,9 +232,10 @@ fn one_mask_in_three_formats_gives_one_centerline() {
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
-/// The fast surface against a slow count: one vertex per grid edge whose ends the averaged
-/// indicator puts on either side of 1/2, over the whole padded box; labels touching the
-/// border, several runs per row, a plane count that is no multiple of the slab.
+/// The fast surface against a slow search: one vertex on each grid edge whose ends the
+/// averaged indicator puts on either side of 1/2, over the whole padded box, and on no other
+/// edge (the other vertices are loop centres, inside a cube); labels touching the border,
+/// several runs per row, a plane count that is no multiple of the slab.
 #[test]
 fn every_crossed_edge_has_its_vertex() {
     let dims = [23usize, 17, 19];
@@ -279,15 +280,15 @@ fn every_crossed_edge_has_its_vertex() {
         0.5 - sum / 27.0
     };
     // Every voxel of the volume and one beyond: the fast code's box is no bigger.
-    let mut crossed = 0;
+    let mut crossed = Vec::new();
     for k in -2..=dims[2] as i64 + 1 {
         for j in -2..=dims[1] as i64 + 1 {
             for i in -2..=dims[0] as i64 + 1 {
                 let f0 = field(i, j, k);
-                for dir in 1..8 {
-                    let (di, dj, dk) = (dir & 1, dir >> 1 & 1, dir >> 2);
-                    if (f0 < 0.0) != (field(i + di, j + dj, k + dk) < 0.0) {
-                        crossed += 1;
+                for axis in 0..3 {
+                    let d = [0, 1, 2].map(|a| i64::from(a == axis));
+                    if (f0 < 0.0) != (field(i + d[0], j + d[1], k + d[2]) < 0.0) {
+                        crossed.push(([i, j, k], axis));
                     }
                 }
             }
@@ -299,7 +300,22 @@ fn every_crossed_edge_has_its_vertex() {
         labels,
     });
     let mesh = surface(&v, &Selection::NonZero).unwrap();
-    assert_eq!(mesh.vertex_count(), crossed);
+    // A vertex on a grid edge has two whole coordinates (and the third 1% of the edge or more
+    // from them).
+    let whole = |c: f32| (c - c.round()).abs() < 1e-4;
+    let mut on_edges: Vec<([i64; 3], usize)> = mesh
+        .positions
+        .iter()
+        .filter_map(|p| {
+            let axis = (0..3).find(|&a| !whole(p[a]))?;
+            (0..3)
+                .all(|a| a == axis || whole(p[a]))
+                .then(|| ([0, 1, 2].map(|a| p[a].floor() as i64), axis))
+        })
+        .collect();
+    on_edges.sort();
+    crossed.sort();
+    assert_eq!(on_edges, crossed);
     let topology = Topology::build(&mesh).unwrap();
     assert!(Diagnosis::of(&mesh, &topology).is_clean());
     assert!(topology.boundary_loops().is_empty());
@@ -375,4 +391,36 @@ fn smoothing_evens_a_balls_wall_without_shrinking_it() {
     assert!((m1 - m0).abs() < 0.02 * m0, "mean radius {m0} -> {m1}");
     assert_eq!(smooth.triangles, raw.triangles);
     assert_clean_sphere_like(&smooth);
+}
+
+/// White noise: every sign pattern and every way of deciding its ambiguous faces, many times
+/// over, with neighbouring cubes deciding their shared faces. The surface is still closed,
+/// manifold and outward.
+#[test]
+fn noise_is_meshed_closed_manifold_and_outward() {
+    let dims = [14usize, 11, 13];
+    let mut state = 5u64;
+    let values: Vec<f32> = (0..dims.iter().product::<usize>())
+        .map(|_| {
+            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            ((state >> 40) as f32 / (1u64 << 24) as f32) * 2.0 - 1.0
+        })
+        .collect();
+    let inside = values.iter().filter(|&&v| v < 0.0).count() as f64;
+    let v = Volume {
+        dims,
+        index_to_world: [[1.0, 0.0, 0.0, 0.0], [0.0, 1.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0]],
+        frame: Frame::Ras,
+        data: VoxelData::from_f32(&values),
+        segments: Vec::new(),
+    };
+    let mesh = surface(&v, &Selection::Iso { value: 0.0, inside: Side::Below }).unwrap();
+    let topology = Topology::build(&mesh).unwrap();
+    let d = Diagnosis::of(&mesh, &topology);
+    assert!(d.is_clean(), "{d:?}");
+    assert!(topology.boundary_loops().is_empty());
+    // About a unit cube of inside per inside voxel centre (0.88 here); reversed, it would be
+    // negative.
+    let ratio = enclosed(&mesh) / inside;
+    assert!((0.5..1.5).contains(&ratio), "{} enclosed for {inside} inside voxels", enclosed(&mesh));
 }
