@@ -7,6 +7,7 @@ use rayon::prelude::*;
 use crate::clustering::perimeter;
 use crate::far_ends::{far_ends_avoiding, hops};
 use crate::front_tree::{front_tree, FrontTree};
+use crate::holes;
 use crate::junction::{join, junction};
 use crate::planar::{finish, refine, ring, End, RawLine};
 use crate::sections::sections_avoiding;
@@ -104,6 +105,9 @@ pub fn extract_tree(mesh: &Mesh, options: &Options) -> Result<CenterlineTree, Ce
 /// the front splits (its breadth-first level breaks into pieces) the branch ends and its children
 /// start, each refined on its own; the junction is where their axes meet. A non-branching
 /// tube is one branch, the same as [`extract_with_topology`] gives.
+///
+/// A loop of a few vertices (a hole a repair left, the rim of a fin) is no opening when it is
+/// narrower than half the tube's radius beside it: it is closed by a fan first.
 pub fn extract_tree_with_topology(
     mesh: &Mesh,
     topology: &Topology,
@@ -112,6 +116,53 @@ pub fn extract_tree_with_topology(
     if mesh.triangles.is_empty() {
         return Err(CenterlineError::EmptyMesh);
     }
+    let loops = crate::external_vertices(topology);
+    // A loop named as the inlet is an opening whatever its size.
+    let named = match options.inlet {
+        Some(Inlet::Loop(n)) => Some(n),
+        _ => None,
+    };
+    let small: Vec<usize> = (0..loops.len())
+        .filter(|&l| (2..=holes::SMALL_LOOP).contains(&loops.group(l).len()) && Some(l) != named)
+        .collect();
+    if small.is_empty() {
+        return extract_as_is(mesh, topology, options);
+    }
+    let fins = holes::fins(mesh, topology, loops, &small);
+    if !fins.is_empty() {
+        let trimmed = holes::without(mesh, &fins)?;
+        return extract_tree_with_topology(&trimmed, &Topology::build(&trimmed)?, options);
+    }
+    let with_filled = |fill: &[usize]| -> Result<CenterlineTree, CenterlineError> {
+        let patched = holes::filled(mesh, loops, fill)?;
+        let topology = Topology::build(&patched)?;
+        // The named loop's number among the loops left open.
+        let inlet = match options.inlet {
+            Some(Inlet::Loop(n)) => Some(Inlet::Loop(n - fill.iter().filter(|&&l| l < n).count())),
+            other => other,
+        };
+        extract_as_is(&patched, &topology, &Options { inlet, ..options.clone() })
+    };
+    let Ok(tree) = with_filled(&small) else {
+        return extract_as_is(mesh, topology, options);
+    };
+    let fill: Vec<usize> =
+        small.iter().copied().filter(|&l| holes::is_hole(mesh, loops.group(l), &tree)).collect();
+    if fill.len() == small.len() {
+        Ok(tree)
+    } else if fill.is_empty() {
+        extract_as_is(mesh, topology, options)
+    } else {
+        with_filled(&fill)
+    }
+}
+
+/// [`extract_tree_with_topology`] with every boundary loop an opening.
+fn extract_as_is(
+    mesh: &Mesh,
+    topology: &Topology,
+    options: &Options,
+) -> Result<CenterlineTree, CenterlineError> {
     let loops = crate::external_vertices(topology);
     let unsupported = || unsupported(mesh, loops, options.method);
     // The ends and the front on the surface less `blocked`.

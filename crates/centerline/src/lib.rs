@@ -70,8 +70,10 @@ mod extract;
 mod far_ends;
 mod front_tree;
 mod geometry;
+mod holes;
 mod inscribed;
 mod junction;
+mod pieces;
 mod planar;
 mod plane_cut;
 mod sections;
@@ -89,6 +91,7 @@ pub use extract::{
 };
 pub use far_ends::far_ends;
 pub use geometry::{BranchGeometry, PointGeometry};
+pub use pieces::{chained, merge_pieces};
 pub use planar::planar_centerline;
 pub use plane_cut::{cross_section, CrossSection, Plane};
 pub use sections::{sections, Sections};

@@ -158,21 +158,11 @@ fn non_manifold_edge_is_listed_by_its_vertex_pair() {
     assert_eq!(d.non_manifold_edges.len(), 1);
     let pair = d.non_manifold_edges[0];
     assert_eq!([pair[0].0, pair[1].0], [a.min(b), a.max(b)]);
-    // The fin adds a third boundary loop, the longest: the inlet of a tree whose stub runs
-    // from it to the tube, and whose two other branches follow the tube to its ends.
+    // The fin's rim is a third boundary loop, but a face standing on an edge is no opening
+    // of the tube (issue 16): it is dropped, and the centerline is the tube's.
     let base = extract(&tube(), &Options::default()).unwrap();
     let tree = extract_tree(&mesh, &Options::default()).unwrap();
-    assert_eq!(tree.parents, [None, Some(0), Some(0)]);
-    let junction = tree.junctions[0].point;
-    for cl in &tree.branches[1..] {
-        let far = cl
-            .points
-            .iter()
-            .filter(|p| (0..3).map(|k| (p[k] - junction[k]).powi(2)).sum::<f64>() > 100.0)
-            .map(|p| off_polyline(*p, &base.points))
-            .fold(0.0, f64::max);
-        assert!(far < 0.02 * 5.0, "{far}");
-    }
+    assert_eq!(tree.branches, [base]);
     // A face repeated in the wall makes its three edges non-manifold but leaves two ends:
     // the centerline is still the tube's.
     let mut doubled = tube();

@@ -5,8 +5,8 @@ use std::time::Instant;
 
 use anyhow::{Context, Result};
 use lumen_centerline::{
-    extract_tree, extract_tree_with_topology, CenterlineError, CenterlineTree, Inlet, Method,
-    Options,
+    chained, extract_tree, extract_tree_with_topology, merge_pieces, CenterlineError,
+    CenterlineTree, Inlet, Method, Options,
 };
 use lumen_io::{write_tree, InputCounts};
 use lumen_mesh::{repair, Components, RepairOptions, RepairReport, Topology};
@@ -74,9 +74,15 @@ pub struct Args {
     #[arg(long, value_name = "D", requires = "repair")]
     weld_tolerance: Option<f32>,
     /// Of a mesh in several pieces, extract only the largest (by default each piece over 1%
-    /// of the largest one's triangles gets its own centerline, largest first).
+    /// of the largest one's triangles gets its own centerline, largest first, and a piece
+    /// that is a tube already there, such as a doubled shell, is dropped).
     #[arg(long)]
     largest: bool,
+    /// Of a mesh in several pieces, such as an organ delivered as segments: join the pieces'
+    /// centerlines (each one's trunk) end to end into one path, nearest ends first; the
+    /// largest piece keeps its direction.
+    #[arg(long, conflicts_with = "largest")]
+    chain: bool,
     /// Of a branching result, keep only the trunk: the path from the inlet to the farthest
     /// branch end, as one branch (one per piece). For a tube that is not meant to branch but
     /// whose side pouches or touching loops split the front, such as a closed bowel.
@@ -150,7 +156,7 @@ pub struct Report {
     pub points: usize,
     pub length: f64,
     pub millis: f64,
-    /// Pieces, when the mesh was in several: (their sizes, tiny ones skipped).
+    /// Pieces, when the mesh was in several.
     pieces: Option<Pieces>,
     /// Warnings and what a repair changed, for stderr.
     pub notes: Vec<String>,
@@ -167,12 +173,17 @@ impl Report {
             None => format!("{branches}{} points", self.points),
             Some(p) => format!(
                 "{} centerlines of {} pieces ({branches}{} points; pieces of {} triangles; {} tiny \
-                 skipped)",
-                p.sizes.len(),
+                 skipped{}{})",
+                if p.chained { 1 } else { p.sizes.len() - p.doubled },
                 p.sizes.len() + p.tiny,
                 self.points,
                 p.sizes.iter().map(|s| s.to_string()).collect::<Vec<_>>().join(", "),
-                p.tiny
+                p.tiny,
+                match p.doubled {
+                    0 => String::new(),
+                    d => format!("; {d} doubling a tube already there, dropped"),
+                },
+                if p.chained { "; chained" } else { "" },
             ),
         };
         format!(
@@ -223,7 +234,9 @@ pub fn extract_file(args: &Args, mesh_path: &Path, output: &Path) -> Result<Repo
     // the largest is wanted).
     let context = || format!("extracting {}", mesh_path.display());
     let split = || -> Result<_> {
-        let (cls, pieces) = extract_pieces(&mesh, &options, args.largest).with_context(context)?;
+        let (cls, mut pieces) =
+            extract_pieces(&mesh, &options, args.largest).with_context(context)?;
+        pieces.chained = args.chain;
         Ok((cls, Some(pieces)))
     };
     let single = || extract_tree_with_topology(&mesh, &topology, &options);
@@ -238,7 +251,9 @@ pub fn extract_file(args: &Args, mesh_path: &Path, output: &Path) -> Result<Repo
             Err(e) => return Err(anyhow::Error::from(e).context(context())),
         }
     };
-    if args.trunk {
+    if args.chain && pieces.is_some() {
+        tree = chained(&tree);
+    } else if args.trunk {
         tree = tree.trunks();
     }
     if let Some(step) = args.step {
@@ -291,10 +306,13 @@ fn handles(mesh: &lumen_mesh::Mesh, topology: &Topology) -> usize {
 const TINY: f64 = 0.01;
 
 /// What became of a mesh's pieces: the triangle counts of those extracted, largest first,
-/// and how many were skipped as tiny.
+/// how many were skipped as tiny, how many dropped as the same tube again, and whether
+/// they were chained into one path.
 struct Pieces {
     sizes: Vec<usize>,
     tiny: usize,
+    doubled: usize,
+    chained: bool,
 }
 
 /// Each piece over the tiny threshold (only the largest with `largest`) extracted on its own.
@@ -311,15 +329,16 @@ fn extract_pieces(
     if largest {
         pieces.truncate(1);
     }
-    let mut forest = CenterlineTree::roots(Vec::new());
+    let mut trees = Vec::with_capacity(pieces.len());
     for (i, piece) in pieces.iter().enumerate() {
         let tree = extract_tree(piece, options).with_context(|| {
             format!("piece {} of {count} ({} triangles)", i + 1, piece.face_count())
         })?;
-        forest.append(tree);
+        trees.push(tree);
     }
+    let (forest, doubled) = merge_pieces(trees);
     let sizes = pieces.iter().map(|p| p.face_count()).collect();
-    Ok((forest, Pieces { sizes, tiny }))
+    Ok((forest, Pieces { sizes, tiny, doubled, chained: false }))
 }
 
 /// What a repair changed, in one line.

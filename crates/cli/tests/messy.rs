@@ -1,0 +1,277 @@
+//! Meshes as real pipelines deliver them (issue 16): the same tube twice, an organ in
+//! segments, holes and fins left by repairs, pieces of either orientation, a surface in
+//! metres. Each gives the clean mesh's centerline, to 0.1 r.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use lumen_mesh::Mesh;
+use lumen_synth::{closed_colon, colon, ColonParams, Tube};
+
+const R: f64 = 15.0;
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("lumen-messy-tests-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir.join(name)
+}
+
+/// `lumen extract MESH -o OUT.csv ARGS`: each branch's points, and stdout.
+fn extract(mesh: &Mesh, name: &str, args: &[&str]) -> (Vec<Vec<[f64; 3]>>, String) {
+    let path = scratch(&format!("{name}.ply"));
+    lumen_io::write_mesh(&path, mesh).unwrap();
+    let out = scratch(&format!("{name}.csv"));
+    let run = Command::new(env!("CARGO_BIN_EXE_lumen"))
+        .args(["extract", path.to_str().unwrap(), "-o", out.to_str().unwrap()])
+        .args(args)
+        .output()
+        .unwrap();
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    (branches(&out), String::from_utf8_lossy(&run.stdout).into_owned())
+}
+
+/// The points of each branch of a centerline CSV.
+fn branches(csv: &Path) -> Vec<Vec<[f64; 3]>> {
+    let text = std::fs::read_to_string(csv).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |name: &str| header.iter().position(|&h| h == name).unwrap();
+    let (x, branch) = (col("x"), col("branch"));
+    let mut out: Vec<Vec<[f64; 3]>> = Vec::new();
+    for line in lines {
+        let f: Vec<f64> = line.split(',').map(|v| v.parse().unwrap()).collect();
+        let b = f[branch] as usize;
+        if out.len() <= b {
+            out.resize(b + 1, Vec::new());
+        }
+        out[b].push([f[x], f[x + 1], f[x + 2]]);
+    }
+    out
+}
+
+fn distance_to_polyline(p: [f64; 3], line: &[[f64; 3]]) -> f64 {
+    line.windows(2)
+        .map(|w| {
+            let ab = [0, 1, 2].map(|k| w[1][k] - w[0][k]);
+            let ap = [0, 1, 2].map(|k| p[k] - w[0][k]);
+            let len2: f64 = ab.iter().map(|v| v * v).sum();
+            let t = if len2 > 0.0 {
+                ((0..3).map(|k| ap[k] * ab[k]).sum::<f64>() / len2).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+            (0..3).map(|k| (ap[k] - t * ab[k]).powi(2)).sum::<f64>().sqrt()
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// The largest distance, in radii, from either centerline to the other.
+fn apart(a: &[[f64; 3]], b: &[[f64; 3]]) -> f64 {
+    let one = |x: &[[f64; 3]], y: &[[f64; 3]]| {
+        x.iter().map(|&p| distance_to_polyline(p, y)).fold(0.0, f64::max)
+    };
+    one(a, b).max(one(b, a)) / R
+}
+
+fn params() -> ColonParams {
+    ColonParams { triangles: 20_000, seed: 4, ..ColonParams::default() }
+}
+
+fn joined(meshes: &[Mesh]) -> Mesh {
+    let mut out = Mesh { positions: Vec::new(), triangles: Vec::new() };
+    for m in meshes {
+        let base = out.positions.len() as u32;
+        out.positions.extend_from_slice(&m.positions);
+        out.triangles.extend(m.triangles.iter().map(|t| t.map(|v| v + base)));
+    }
+    out
+}
+
+/// `mesh` with every vertex moved `d` along its (area-weighted) normal.
+fn offset(mesh: &Mesh, d: f64) -> Mesh {
+    let mut normals = vec![[0.0f64; 3]; mesh.positions.len()];
+    for t in &mesh.triangles {
+        let [a, b, c] = t.map(|v| mesh.positions[v as usize].map(f64::from));
+        let (u, w) = ([0, 1, 2].map(|k| b[k] - a[k]), [0, 1, 2].map(|k| c[k] - a[k]));
+        let n = [u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]];
+        for &v in t {
+            (0..3).for_each(|k| normals[v as usize][k] += n[k]);
+        }
+    }
+    let positions = mesh
+        .positions
+        .iter()
+        .zip(&normals)
+        .map(|(p, n)| {
+            let len = n.iter().map(|x| x * x).sum::<f64>().sqrt().max(f64::MIN_POSITIVE);
+            [0, 1, 2].map(|k| (p[k] as f64 + d * n[k] / len) as f32)
+        })
+        .collect();
+    Mesh { positions, triangles: mesh.triangles.clone() }
+}
+
+fn flipped(mesh: &Mesh) -> Mesh {
+    let triangles = mesh.triangles.iter().map(|t| [t[0], t[2], t[1]]).collect();
+    Mesh { positions: mesh.positions.clone(), triangles }
+}
+
+/// The faces of `tube` whose centroid's nearest truth point has arc length in `from..to`.
+fn segment(tube: &Tube, from: f64, to: f64) -> Mesh {
+    let truth = &tube.truth;
+    let mut keep = Vec::new();
+    for t in &tube.mesh.triangles {
+        let c = [0, 1, 2].map(|k| {
+            t.iter().map(|&v| tube.mesh.positions[v as usize][k] as f64).sum::<f64>() / 3.0
+        });
+        let nearest = (0..truth.points.len())
+            .min_by(|&i, &j| {
+                let d = |i: usize| (0..3).map(|k| (truth.points[i][k] - c[k]).powi(2)).sum::<f64>();
+                d(i).total_cmp(&d(j))
+            })
+            .unwrap();
+        if (from..to).contains(&truth.arc_length[nearest]) {
+            keep.push(*t);
+        }
+    }
+    // Only the vertices it uses, renumbered.
+    let mut index = vec![u32::MAX; tube.mesh.positions.len()];
+    let mut positions = Vec::new();
+    let triangles = keep
+        .iter()
+        .map(|t| {
+            t.map(|v| {
+                if index[v as usize] == u32::MAX {
+                    index[v as usize] = positions.len() as u32;
+                    positions.push(tube.mesh.positions[v as usize]);
+                }
+                index[v as usize]
+            })
+        })
+        .collect();
+    Mesh { positions, triangles }
+}
+
+#[test]
+fn a_doubled_shell_gives_one_centerline() {
+    for (name, tube) in
+        [("open", colon(&params()).unwrap()), ("closed", closed_colon(&params()).unwrap())]
+    {
+        let (clean, _) = extract(&tube.mesh, &format!("clean_{name}"), &[]);
+        assert_eq!(clean.len(), 1);
+        let doubles = [
+            ("exact", joined(&[tube.mesh.clone(), tube.mesh.clone()])),
+            // A wall a fraction of a voxel inside the other, of the other orientation.
+            ("inner", joined(&[tube.mesh.clone(), flipped(&offset(&tube.mesh, -0.3))])),
+            ("outer", joined(&[offset(&tube.mesh, 0.2), tube.mesh.clone()])),
+        ];
+        for (kind, mesh) in doubles {
+            let (cl, stdout) = extract(&mesh, &format!("{kind}_{name}"), &[]);
+            assert_eq!(cl.len(), 1, "{kind} {name}: {stdout}");
+            assert!(stdout.contains("1 doubling a tube already there"), "{stdout}");
+            let d = apart(&cl[0], &clean[0]);
+            assert!(d <= 0.1, "{kind} {name}: {d} r from the clean centerline");
+        }
+    }
+}
+
+#[test]
+fn segments_get_a_centerline_each_and_chain_into_one_path() {
+    let tube = colon(&params()).unwrap();
+    let (clean, _) = extract(&tube.mesh, "clean_segments", &[]);
+    let length = *tube.truth.arc_length.last().unwrap();
+    // Five segments, out of order, every other one wound the other way.
+    let cuts: Vec<f64> = (0..=5).map(|i| length * i as f64 / 5.0 + 1e-9).collect();
+    let segments: Vec<Mesh> = [3, 0, 4, 1, 2]
+        .iter()
+        .enumerate()
+        .map(|(i, &k)| {
+            let s = segment(&tube, cuts[k], cuts[k + 1]);
+            if i % 2 == 1 {
+                flipped(&s)
+            } else {
+                s
+            }
+        })
+        .collect();
+    let mesh = joined(&segments);
+    let (each, stdout) = extract(&mesh, "segments", &[]);
+    assert_eq!(each.len(), 5, "{stdout}");
+    for cl in &each {
+        let d = cl.iter().map(|&p| distance_to_polyline(p, &clean[0])).fold(0.0, f64::max) / R;
+        assert!(d <= 0.1, "a segment's centerline {d} r from the clean one");
+    }
+    let (chain, stdout) = extract(&mesh, "chained", &["--chain"]);
+    assert_eq!(chain.len(), 1, "{stdout}");
+    assert!(stdout.contains("chained"), "{stdout}");
+    let d = apart(&chain[0], &clean[0]);
+    assert!(d <= 0.1, "the chain {d} r from the clean centerline");
+    // In order along the organ: the nearest truth point's arc length runs one way.
+    let along: Vec<f64> = chain[0]
+        .iter()
+        .map(|p| {
+            let i = (0..tube.truth.points.len())
+                .min_by(|&i, &j| {
+                    let d = |i: usize| {
+                        (0..3).map(|k| (tube.truth.points[i][k] - p[k]).powi(2)).sum::<f64>()
+                    };
+                    d(i).total_cmp(&d(j))
+                })
+                .unwrap();
+            tube.truth.arc_length[i]
+        })
+        .collect();
+    let sign = (along[along.len() - 1] - along[0]).signum();
+    assert!(along.windows(2).all(|w| (w[1] - w[0]) * sign > -0.1 * R), "{along:?}");
+}
+
+#[test]
+fn holes_and_fins_from_repairs_are_not_openings() {
+    for (name, tube) in
+        [("open", colon(&params()).unwrap()), ("closed", closed_colon(&params()).unwrap())]
+    {
+        let (clean, _) = extract(&tube.mesh, &format!("clean_holes_{name}"), &[]);
+        let n = tube.mesh.triangles.len();
+        // Holes of one and of two faces (three and four vertices) along the tube.
+        let mut holes = tube.mesh.clone();
+        let gone: Vec<usize> = (1..7).map(|i| i * n / 7).collect();
+        let mut k = 0;
+        holes.triangles.retain(|_| {
+            k += 1;
+            !gone.contains(&(k - 1))
+        });
+        // Fins: a face standing on an inner edge, its tip half a millimetre off the wall.
+        let mut fins = tube.mesh.clone();
+        for i in 1..6 {
+            let [a, b, c] = tube.mesh.triangles[i * n / 6 + 3];
+            let [pa, pb, pc] = [a, b, c].map(|v| tube.mesh.positions[v as usize]);
+            fins.positions.push([0, 1, 2].map(|k| 0.5 * (pa[k] + pb[k]) + 0.3 * (pa[k] - pc[k])));
+            fins.triangles.push([a, b, fins.positions.len() as u32 - 1]);
+        }
+        for (kind, mesh) in [("holes", holes), ("fins", fins)] {
+            let (cl, stdout) = extract(&mesh, &format!("{kind}_{name}"), &[]);
+            assert_eq!(cl.len(), 1, "{kind} {name}: {stdout}");
+            let d = apart(&cl[0], &clean[0]);
+            assert!(d <= 0.1, "{kind} {name}: {d} r from the clean centerline");
+        }
+    }
+}
+
+#[test]
+fn a_surface_in_metres_gives_the_same_centerline_in_metres() {
+    for (name, tube) in
+        [("open", colon(&params()).unwrap()), ("closed", closed_colon(&params()).unwrap())]
+    {
+        let (clean, _) = extract(&tube.mesh, &format!("clean_mm_{name}"), &[]);
+        let metres = Mesh {
+            positions: tube.mesh.positions.iter().map(|p| p.map(|c| c * 1e-3)).collect(),
+            triangles: tube.mesh.triangles.clone(),
+        };
+        let (cl, _) = extract(&metres, &format!("metres_{name}"), &[]);
+        assert_eq!(cl[0].len(), clean[0].len());
+        for (p, q) in cl[0].iter().zip(&clean[0]) {
+            let d = (0..3).map(|k| (p[k] * 1e3 - q[k]).powi(2)).sum::<f64>().sqrt();
+            // Single-precision vertices: the same to a few parts in 10^7.
+            assert!(d <= 1e-5 * R, "{p:?} vs {q:?}");
+        }
+    }
+}
