@@ -106,6 +106,24 @@ impl Centerline {
         self.arc_length.last().copied().unwrap_or(0.0)
     }
 
+    /// `parts` end to end, each `(line, skip)` without its first `skip` points (a point it
+    /// shares with the part before); `None` for no parts.
+    pub(crate) fn concatenated(parts: &[(&Centerline, usize)]) -> Option<Self> {
+        let (first, _) = parts.first()?;
+        let (mut points, mut radii, mut section_radii) = (Vec::new(), Vec::new(), Vec::new());
+        let mut areas = Vec::new();
+        for &(cl, skip) in parts {
+            points.extend_from_slice(cl.points.get(skip..).unwrap_or_default());
+            radii.extend_from_slice(cl.radii.get(skip..).unwrap_or_default());
+            section_radii.extend_from_slice(cl.section_radii.get(skip..).unwrap_or_default());
+            areas.extend_from_slice(cl.section_areas.get(skip..).unwrap_or_default());
+        }
+        Some(
+            Self::with_section_radii(points, radii, section_radii, first.method)
+                .with_section_areas(areas),
+        )
+    }
+
     /// The same centerline run the other way, from outlet to inlet.
     pub fn reversed(&self) -> Self {
         let rev = |v: &[f64]| v.iter().rev().copied().collect();

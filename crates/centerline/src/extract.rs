@@ -122,16 +122,47 @@ pub fn extract_tree_with_topology(
         Some(Inlet::Loop(n)) => Some(n),
         _ => None,
     };
-    let small: Vec<usize> = (0..loops.len())
-        .filter(|&l| (2..=holes::SMALL_LOOP).contains(&loops.group(l).len()) && Some(l) != named)
-        .collect();
+    let small = |loops: &Csr<VertexId>| -> Vec<usize> {
+        (0..loops.len())
+            .filter(|&l| loops.group(l).len() <= holes::SMALL_LOOP && Some(l) != named)
+            .collect()
+    };
+    let fins = holes::fins(mesh, topology, loops, &small(loops));
+    if !fins.is_empty() {
+        // Fins off, until none is left (a face can stand on a fin).
+        let mut trimmed = holes::without(mesh, &fins)?;
+        let mut t = Topology::build(&trimmed)?;
+        loop {
+            let fins = holes::fins(&trimmed, &t, t.boundary_loops(), &small(t.boundary_loops()));
+            if fins.is_empty() {
+                break;
+            }
+            trimmed = holes::without(&trimmed, &fins)?;
+            t = Topology::build(&trimmed)?;
+        }
+        // The named loop found again by a vertex of it: the fins' rims leave the numbering.
+        let inlet = match named {
+            Some(n) if n < loops.len() => {
+                let v = loops.group(n)[0];
+                let left = t.boundary_loops();
+                let Some(l) = (0..left.len()).find(|&l| left.group(l).contains(&v)) else {
+                    return Err(CenterlineError::InvalidParameter {
+                        name: "inlet",
+                        value: n as f64,
+                        reason:
+                            "that boundary loop is the rim of a fin (a face standing on an edge)",
+                    });
+                };
+                Some(Inlet::Loop(l))
+            }
+            _ => options.inlet,
+        };
+        return extract_tree_with_topology(&trimmed, &t, &Options { inlet, ..options.clone() });
+    }
+    let small: Vec<usize> =
+        small(loops).into_iter().filter(|&l| holes::fillable(topology, loops, l)).collect();
     if small.is_empty() {
         return extract_as_is(mesh, topology, options);
-    }
-    let fins = holes::fins(mesh, topology, loops, &small);
-    if !fins.is_empty() {
-        let trimmed = holes::without(mesh, &fins)?;
-        return extract_tree_with_topology(&trimmed, &Topology::build(&trimmed)?, options);
     }
     let with_filled = |fill: &[usize]| -> Result<CenterlineTree, CenterlineError> {
         let patched = holes::filled(mesh, loops, fill)?;
@@ -143,17 +174,18 @@ pub fn extract_tree_with_topology(
         };
         extract_as_is(&patched, &topology, &Options { inlet, ..options.clone() })
     };
+    let as_is = || extract_as_is(mesh, topology, options);
     let Ok(tree) = with_filled(&small) else {
-        return extract_as_is(mesh, topology, options);
+        return as_is();
     };
     let fill: Vec<usize> =
         small.iter().copied().filter(|&l| holes::is_hole(mesh, loops.group(l), &tree)).collect();
     if fill.len() == small.len() {
         Ok(tree)
     } else if fill.is_empty() {
-        extract_as_is(mesh, topology, options)
+        as_is()
     } else {
-        with_filled(&fill)
+        with_filled(&fill).or_else(|_| as_is())
     }
 }
 

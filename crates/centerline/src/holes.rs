@@ -1,9 +1,11 @@
-//! Holes are not openings: a boundary loop of a few vertices left by a repair (a dropped
-//! face), or the rim of a fin on a non-manifold edge, is judged by its size against the tube's
-//! radius there. Such loops are closed by a fan, the centerline is extracted, and a loop
-//! narrower than half the section radius of the centerline beside it stays closed; one that
-//! is not (the end of a tube meshed very coarsely) is an opening after all.
+//! Holes are not openings. A fin (a face standing on an edge, its rim a boundary loop) is
+//! dropped; a boundary loop of a few vertices left by a repair (a dropped face) is judged by
+//! its size against the tube's radius there: such loops are closed by a fan, the centerline is
+//! extracted, and a loop narrower than half the section radius of the centerline beside it
+//! stays closed, while one that is not (the end of a tube meshed very coarsely) is an opening
+//! after all.
 
+use glam::DVec3;
 use lumen_mesh::{Csr, FaceId, HalfEdgeId, Mesh, Topology, VertexId};
 
 use crate::{CenterlineError, CenterlineTree};
@@ -51,9 +53,25 @@ pub(crate) fn without(mesh: &Mesh, fins: &[FaceId]) -> Result<Mesh, CenterlineEr
     Ok(Mesh::new(mesh.positions.clone(), triangles)?)
 }
 
-/// `mesh` with each of the loops `which` closed by a fan from a vertex added at its centroid
-/// (lifted off the line for a loop of two vertices), the new faces wound as the faces beside
-/// them.
+/// Whether loop `l` can be filled: at least three distinct vertices, and closed (the walk
+/// along the boundary comes back to its start: it stops short at a non-manifold edge, and a
+/// bowtie vertex would be met twice).
+pub(crate) fn fillable(topology: &Topology, loops: &Csr<VertexId>, l: usize) -> bool {
+    let ring = loops.group(l);
+    let (first, last) = (ring[0], ring[ring.len() - 1]);
+    let closes = topology
+        .half_edges_from(last)
+        .iter()
+        .zip(topology.targets_from(last))
+        .any(|(&h, &t)| t == first && topology.is_boundary(h));
+    let mut sorted = ring.to_vec();
+    sorted.sort_unstable();
+    sorted.dedup();
+    ring.len() >= 3 && closes && sorted.len() == ring.len()
+}
+
+/// `mesh` with each of the loops `which` (each [`fillable`]) closed by a fan from a vertex
+/// added at its centroid, the new faces wound as the faces beside them.
 pub(crate) fn filled(
     mesh: &Mesh,
     loops: &Csr<VertexId>,
@@ -64,24 +82,13 @@ pub(crate) fn filled(
     for &l in which {
         let ring = loops.group(l);
         let n = ring.len();
-        let at = |v: VertexId| mesh.positions[v.idx()].map(f64::from);
-        let mut c = [0, 1, 2].map(|k| ring.iter().map(|&v| at(v)[k]).sum::<f64>() / n as f64);
-        if n == 2 {
-            let (a, b) = (at(ring[0]), at(ring[1]));
-            let ab = [0, 1, 2].map(|k| b[k] - a[k]);
-            // Any direction square to the edge: the tent only has to have an area.
-            let axis = if ab[0].abs() < ab[1].abs() { [1.0, 0.0, 0.0] } else { [0.0, 1.0, 0.0] };
-            let up = [
-                ab[1] * axis[2] - ab[2] * axis[1],
-                ab[2] * axis[0] - ab[0] * axis[2],
-                ab[0] * axis[1] - ab[1] * axis[0],
-            ];
-            let norm = up.iter().map(|u| u * u).sum::<f64>().sqrt().max(f64::MIN_POSITIVE);
-            let len = ab.iter().map(|u| u * u).sum::<f64>().sqrt();
-            c = [0, 1, 2].map(|k| c[k] + 0.1 * len * up[k] / norm);
-        }
+        let c = ring
+            .iter()
+            .map(|&v| DVec3::from(mesh.positions[v.idx()].map(f64::from)))
+            .sum::<DVec3>()
+            / n as f64;
         let centre = positions.len() as u32;
-        positions.push(c.map(|x| x as f32));
+        positions.push(c.as_vec3().to_array());
         // The loop runs along its boundary half-edges: each new face takes the edge back.
         for i in 0..n {
             triangles.push([ring[(i + 1) % n].0, ring[i].0, centre]);
@@ -93,21 +100,16 @@ pub(crate) fn filled(
 /// Whether the loop `ring` is a hole beside `tree`: narrower than [`HOLE`] times the section
 /// radius of the tree's point nearest its centroid.
 pub(crate) fn is_hole(mesh: &Mesh, ring: &[VertexId], tree: &CenterlineTree) -> bool {
-    let at = |v: VertexId| mesh.positions[v.idx()].map(f64::from);
-    let d2 = |a: [f64; 3], b: [f64; 3]| (0..3).map(|k| (a[k] - b[k]).powi(2)).sum::<f64>();
-    let n = ring.len() as f64;
-    let c = [0, 1, 2].map(|k| ring.iter().map(|&v| at(v)[k]).sum::<f64>() / n);
+    let at = |v: VertexId| DVec3::from(mesh.positions[v.idx()].map(f64::from));
+    let c = ring.iter().map(|&v| at(v)).sum::<DVec3>() / ring.len() as f64;
     let diameter = ring
         .iter()
-        .flat_map(|&a| ring.iter().map(move |&b| (a, b)))
-        .map(|(a, b)| d2(at(a), at(b)))
-        .fold(0.0, f64::max)
-        .sqrt();
-    let nearest = tree
-        .branches
-        .iter()
-        .flat_map(|b| b.points.iter().zip(&b.section_radii))
-        .min_by(|x, y| d2(*x.0, c).total_cmp(&d2(*y.0, c)));
+        .flat_map(|&a| ring.iter().map(move |&b| at(a).distance(at(b))))
+        .fold(0.0, f64::max);
+    let nearest =
+        tree.branches.iter().flat_map(|b| b.points.iter().zip(&b.section_radii)).min_by(|x, y| {
+            c.distance_squared((*x.0).into()).total_cmp(&c.distance_squared((*y.0).into()))
+        });
     nearest.is_some_and(|(_, &r)| diameter < HOLE * r)
 }
 

@@ -2,6 +2,8 @@
 //! shell, or two copies a fraction of a voxel apart), overlapping segments, and an organ cut
 //! into segments to be joined in order.
 
+use glam::DVec3;
+
 use crate::{Centerline, CenterlineTree};
 
 /// A point runs inside a tube already kept when it lies within this fraction of its own
@@ -70,7 +72,8 @@ pub fn merge_pieces(trees: Vec<CenterlineTree>) -> (CenterlineTree, usize) {
 /// path is left (the gap between two segments a straight step). The first tree (the largest
 /// piece) keeps its direction.
 pub fn chained(forest: &CenterlineTree) -> CenterlineTree {
-    let paths = forest.trunks().branches;
+    let mut paths = forest.trunks().branches;
+    paths.retain(|p| !p.is_empty());
     let k = paths.len();
     if k <= 1 {
         return CenterlineTree { cycles_cut: forest.cycles_cut, ..CenterlineTree::roots(paths) };
@@ -78,15 +81,11 @@ pub fn chained(forest: &CenterlineTree) -> CenterlineTree {
     // End 2 i is path i's first point, 2 i + 1 its last.
     let end = |e: usize| {
         let p = &paths[e / 2].points;
-        if e.is_multiple_of(2) {
-            p[0]
-        } else {
-            p[p.len() - 1]
-        }
+        DVec3::from(if e.is_multiple_of(2) { p[0] } else { p[p.len() - 1] })
     };
     let mut pairs: Vec<(f64, usize, usize)> = (0..2 * k)
         .flat_map(|a| ((a / 2 + 1) * 2..2 * k).map(move |b| (a, b)))
-        .map(|(a, b)| (distance(end(a), end(b)), a, b))
+        .map(|(a, b)| (end(a).distance(end(b)), a, b))
         .collect();
     pairs.sort_by(|x, y| x.0.total_cmp(&y.0));
     let mut set: Vec<usize> = (0..k).collect();
@@ -120,32 +119,35 @@ pub fn chained(forest: &CenterlineTree) -> CenterlineTree {
     if order.contains(&1) {
         order = order.iter().rev().map(|&e| e ^ 1).collect();
     }
-    let mut joined: Option<Centerline> = None;
-    for e in order {
-        let piece = if e.is_multiple_of(2) { paths[e / 2].clone() } else { paths[e / 2].reversed() };
-        joined = Some(match joined {
-            None => piece,
-            Some(line) => concatenated(&line, &piece),
-        });
-    }
-    let line = joined.expect("k > 1 paths");
+    let pieces: Vec<Centerline> = order
+        .iter()
+        .map(|&e| if e.is_multiple_of(2) { paths[e / 2].clone() } else { paths[e / 2].reversed() })
+        .collect();
+    // A piece trimmed to an overlap starts where the one before ends: that point once.
+    let parts: Vec<(&Centerline, usize)> = pieces
+        .iter()
+        .enumerate()
+        .map(|(i, p)| {
+            let repeats = i > 0 && pieces[i - 1].points.last() == p.points.first();
+            (p, usize::from(repeats))
+        })
+        .collect();
+    let line = Centerline::concatenated(&parts).expect("k > 1 paths");
     CenterlineTree { cycles_cut: forest.cycles_cut, ..CenterlineTree::single(line) }
 }
 
 /// Whether `p` lies within `reach` of `line`, beside it rather than past either end.
 fn runs_within(line: &Centerline, p: [f64; 3], reach: f64) -> bool {
-    let pts = &line.points;
+    let (p, pts) = (DVec3::from(p), &line.points);
     let last = pts.len().saturating_sub(2);
     // The nearest point of the polyline, and whether it is an end that `p` lies beyond.
     let mut best = (f64::INFINITY, false);
     for i in 0..pts.len().saturating_sub(1) {
-        let (a, b) = (pts[i], pts[i + 1]);
-        let ab = sub(b, a);
-        let len2 = dot(ab, ab);
-        let t = if len2 > 0.0 { dot(sub(p, a), ab) / len2 } else { 0.0 };
+        let (a, b) = (DVec3::from(pts[i]), DVec3::from(pts[i + 1]));
+        let ab = b - a;
+        let t = (p - a).dot(ab) / ab.length_squared().max(f64::MIN_POSITIVE);
         let past = (i == 0 && t < 0.0) || (i == last && t > 1.0);
-        let t = t.clamp(0.0, 1.0);
-        let d = distance(p, [0, 1, 2].map(|k| a[k] + t * ab[k]));
+        let d = p.distance(a + ab * t.clamp(0.0, 1.0));
         if d < best.0 {
             best = (d, past);
         }
@@ -170,30 +172,6 @@ fn slice(line: &Centerline, first: usize, end: usize) -> Centerline {
         line.method,
     )
     .with_section_areas(line.section_areas[first..end].to_vec())
-}
-
-/// `a` followed by `b`.
-fn concatenated(a: &Centerline, b: &Centerline) -> Centerline {
-    let cat = |x: &[f64], y: &[f64]| [x, y].concat();
-    Centerline::with_section_radii(
-        [&a.points[..], &b.points[..]].concat(),
-        cat(&a.radii, &b.radii),
-        cat(&a.section_radii, &b.section_radii),
-        a.method,
-    )
-    .with_section_areas(cat(&a.section_areas, &b.section_areas))
-}
-
-fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
-}
-
-fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-
-fn distance(a: [f64; 3], b: [f64; 3]) -> f64 {
-    dot(sub(a, b), sub(a, b)).sqrt()
 }
 
 #[cfg(test)]
@@ -258,6 +236,7 @@ mod tests {
         // The first tree (s[1], x rising) keeps its direction: the chain runs s0 s1 s2 s3.
         assert_eq!(points[0], [0.0; 3]);
         assert_eq!(points.last(), Some(&[61.0, 60.0, 0.0]));
-        assert!(points.windows(2).all(|w| distance(w[0], w[1]) <= 1.0 + 1e-9));
+        let step = |w: &[[f64; 3]]| DVec3::from(w[0]).distance(DVec3::from(w[1]));
+        assert!(points.windows(2).all(|w| step(w) <= 1.0 + 1e-9));
     }
 }

@@ -125,21 +125,12 @@ impl CenterlineTree {
 
     /// The branches of `path` joined into one centerline (each junction once).
     fn joined(&self, path: &[usize]) -> Option<Centerline> {
-        let first = self.branches.get(*path.first()?)?;
-        let (mut points, mut radii, mut section_radii) = (Vec::new(), Vec::new(), Vec::new());
-        let mut areas = Vec::new();
-        for (k, &b) in path.iter().enumerate() {
-            let cl = &self.branches[b];
-            let skip = usize::from(k > 0);
-            points.extend_from_slice(cl.points.get(skip..).unwrap_or_default());
-            radii.extend_from_slice(cl.radii.get(skip..).unwrap_or_default());
-            section_radii.extend_from_slice(cl.section_radii.get(skip..).unwrap_or_default());
-            areas.extend_from_slice(cl.section_areas.get(skip..).unwrap_or_default());
-        }
-        Some(
-            Centerline::with_section_radii(points, radii, section_radii, first.method)
-                .with_section_areas(areas),
-        )
+        let parts: Vec<(&Centerline, usize)> = path
+            .iter()
+            .enumerate()
+            .map(|(k, &b)| (&self.branches[b], usize::from(k > 0)))
+            .collect();
+        Centerline::concatenated(&parts)
     }
 
     /// Points in all branches (a junction counts once per branch it is on).

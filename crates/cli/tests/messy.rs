@@ -7,6 +7,7 @@ use std::process::Command;
 
 use lumen_mesh::Mesh;
 use lumen_synth::{closed_colon, colon, ColonParams, Tube};
+use lumen_test_fixtures::nearest_on;
 
 const R: f64 = 15.0;
 
@@ -50,19 +51,8 @@ fn branches(csv: &Path) -> Vec<Vec<[f64; 3]>> {
 }
 
 fn distance_to_polyline(p: [f64; 3], line: &[[f64; 3]]) -> f64 {
-    line.windows(2)
-        .map(|w| {
-            let ab = [0, 1, 2].map(|k| w[1][k] - w[0][k]);
-            let ap = [0, 1, 2].map(|k| p[k] - w[0][k]);
-            let len2: f64 = ab.iter().map(|v| v * v).sum();
-            let t = if len2 > 0.0 {
-                ((0..3).map(|k| ap[k] * ab[k]).sum::<f64>() / len2).clamp(0.0, 1.0)
-            } else {
-                0.0
-            };
-            (0..3).map(|k| (ap[k] - t * ab[k]).powi(2)).sum::<f64>().sqrt()
-        })
-        .fold(f64::INFINITY, f64::min)
+    let line: Vec<([f64; 3], f64)> = line.iter().map(|&q| (q, 0.0)).collect();
+    nearest_on(&[line], p).0
 }
 
 /// The largest distance, in radii, from either centerline to the other.
@@ -231,14 +221,28 @@ fn holes_and_fins_from_repairs_are_not_openings() {
     {
         let (clean, _) = extract(&tube.mesh, &format!("clean_holes_{name}"), &[]);
         let n = tube.mesh.triangles.len();
-        // Holes of one and of two faces (three and four vertices) along the tube.
+        // Holes of one face and of two (three vertices and four) along the tube.
         let mut holes = tube.mesh.clone();
-        let gone: Vec<usize> = (1..7).map(|i| i * n / 7).collect();
+        let mut gone: Vec<usize> = (1..7).map(|i| i * n / 7).collect();
+        for i in 1..4 {
+            // The face sharing an edge with a dropped one.
+            let f = tube.mesh.triangles[gone[i]];
+            let shares = |t: &[u32; 3]| t.iter().filter(|v| f.contains(v)).count() == 2;
+            gone.push((gone[i] + 1..n).find(|&g| shares(&tube.mesh.triangles[g])).unwrap());
+        }
         let mut k = 0;
         holes.triangles.retain(|_| {
             k += 1;
             !gone.contains(&(k - 1))
         });
+        let topology = lumen_mesh::Topology::build(&holes).unwrap();
+        let mut sizes: Vec<usize> = (0..topology.boundary_loops().len())
+            .map(|l| topology.boundary_loops().group(l).len())
+            .collect();
+        sizes.sort();
+        let ends = if name == "open" { 2 } else { 0 };
+        assert_eq!(sizes[..6], [3, 3, 3, 4, 4, 4], "{sizes:?}");
+        assert_eq!(sizes.len(), 6 + ends);
         // Fins: a face standing on an inner edge, its tip half a millimetre off the wall.
         let mut fins = tube.mesh.clone();
         for i in 1..6 {
@@ -267,11 +271,39 @@ fn a_surface_in_metres_gives_the_same_centerline_in_metres() {
             triangles: tube.mesh.triangles.clone(),
         };
         let (cl, _) = extract(&metres, &format!("metres_{name}"), &[]);
-        assert_eq!(cl[0].len(), clean[0].len());
+        assert_eq!((cl.len(), cl[0].len()), (1, clean[0].len()));
         for (p, q) in cl[0].iter().zip(&clean[0]) {
             let d = (0..3).map(|k| (p[k] * 1e3 - q[k]).powi(2)).sum::<f64>().sqrt();
             // Single-precision vertices: the same to a few parts in 10^7.
             assert!(d <= 1e-5 * R, "{p:?} vs {q:?}");
         }
     }
+}
+
+/// `--inlet N` numbers the loops as `lumen info` lists them, fins' rims included.
+#[test]
+fn the_inlet_is_numbered_with_the_fins_rims_counted() {
+    let tube = colon(&params()).unwrap();
+    let (clean, _) = extract(&tube.mesh, "clean_inlet", &["--inlet", "1"]);
+    // Fins first: their rims are the lowest-numbered loops, 0 to 2; the ends are 3 and 4.
+    let mut mesh = tube.mesh.clone();
+    let n = mesh.triangles.len();
+    let mut fins = Vec::new();
+    for i in 1..4 {
+        let [a, b, c] = tube.mesh.triangles[i * n / 4];
+        let [pa, pb, pc] = [a, b, c].map(|v| tube.mesh.positions[v as usize]);
+        mesh.positions.push([0, 1, 2].map(|k| 0.5 * (pa[k] + pb[k]) + 0.3 * (pa[k] - pc[k])));
+        fins.push([a, b, mesh.positions.len() as u32 - 1]);
+    }
+    mesh.triangles.splice(0..0, fins);
+    let topology = lumen_mesh::Topology::build(&mesh).unwrap();
+    let sizes: Vec<usize> =
+        (0..5).map(|l| topology.boundary_loops().group(l).len()).collect::<Vec<_>>();
+    assert!(sizes[..3].iter().all(|&s| s <= 3) && sizes[3..].iter().all(|&s| s > 8), "{sizes:?}");
+    let (cl, _) = extract(&mesh, "fins_inlet", &["--inlet", "4"]);
+    assert_eq!(cl.len(), 1);
+    assert!(apart(&cl[0], &clean[0]) <= 0.1);
+    // The same end first.
+    let d = (0..3).map(|k| (cl[0][0][k] - clean[0][0][k]).powi(2)).sum::<f64>().sqrt();
+    assert!(d <= 0.1 * R, "starts {d} from the clean centerline's start");
 }

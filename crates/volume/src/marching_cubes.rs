@@ -13,7 +13,7 @@
 //! split of the same grid (0.52M against 1.55M for the benchmark colon), at the same vertex
 //! interpolation along the grid's axes.
 //!
-//! PatchVertex `c` of the unit cube is at `(c & 1, c >> 1 & 1, c >> 2)`; edge `4 a + i` runs along
+//! Corner `c` of the unit cube is at `(c & 1, c >> 1 & 1, c >> 2)`; edge `4 a + i` runs along
 //! axis `a` from the `i`-th corner (ascending) whose bit `a` is clear.
 
 /// A vertex of a cube's patch: an edge (0..12) or the added centre of a loop (12 + its index).
@@ -167,7 +167,7 @@ impl CubeTable {
                 let (p, r, k) = (midpoint(a), midpoint(b), corner_point(c));
                 let d = sub(r, p);
                 let on_left = dot(cross(d, sub(k, p)), normal) > 0.0;
-                // PatchVertex `c` is on the cut's inside side when it is an inside corner.
+                // Corner `c` is on the cut's inside side when it is an inside corner.
                 let (from, to) = if on_left == inside(c) { (a, b) } else { (b, a) };
                 next[from] = to;
                 face_of[from] = f;
@@ -251,6 +251,10 @@ mod tests {
             for decisions in (0..64u8).filter(|d| d & !amb == 0) {
                 let (tris, centres) = table.entry(pattern, decisions);
                 with_centres += usize::from(!centres.is_empty());
+                assert!(tris
+                    .iter()
+                    .flatten()
+                    .all(|&v| v < 12 || ((v - 12) as usize) < centres.len()));
                 let mut directed: Vec<(u8, u8)> =
                     tris.iter().flat_map(|t| [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])]).collect();
                 directed.sort();
@@ -273,26 +277,54 @@ mod tests {
         assert!(with_centres > 0);
     }
 
-    /// The asymptotic decider reads a face the same from either cube: swapping the two sides
-    /// of the cube (which puts each face's corners in another order) changes no decision.
+    /// Two cubes stacked along z cut their shared face alike: the cuts the lower cube makes on
+    /// its top face are the upper cube's on its bottom face, run the other way. Random values,
+    /// many with the face's corners alternating.
     #[test]
-    fn a_shared_face_is_decided_alike_from_both_cubes() {
+    fn a_shared_face_is_cut_alike_from_both_cubes() {
         let table = CubeTable::new();
         let mut state = 3u32;
-        for _ in 0..20_000 {
-            let values: [f32; 8] = std::array::from_fn(|_| {
-                state = state.wrapping_mul(1_103_515_245).wrapping_add(12_345);
-                (state >> 8) as f32 / (1 << 24) as f32 - 0.5
-            });
-            let pattern = (0..8).fold(0u8, |m, c| m | u8::from(values[c] < 0.0) << c);
-            for axis in 0..3 {
-                // The cube mirrored along `axis`: face (axis, 0) becomes face (axis, 1).
-                let mirrored: [f32; 8] = std::array::from_fn(|c| values[c ^ 1 << axis]);
-                let mp = (0..8).fold(0u8, |m, c| m | u8::from(mirrored[c] < 0.0) << c);
-                let (d, dm) = (table.decide(pattern, &values), table.decide(mp, &mirrored));
-                assert_eq!(d >> (2 * axis) & 1, dm >> (2 * axis + 1) & 1);
-                assert_eq!(d >> (2 * axis + 1) & 1, dm >> (2 * axis) & 1);
+        let mut next = move || {
+            state = state.wrapping_mul(1_103_515_245).wrapping_add(12_345);
+            (state >> 8) as f32 / (1 << 24) as f32 - 0.5
+        };
+        let mut ambiguous = 0;
+        for _ in 0..50_000 {
+            // Grid values at (x, y, z), z in 0..3; the shared face is z = 1.
+            let mut grid: [f32; 12] = std::array::from_fn(|_| next());
+            if next() > 0.0 {
+                // Alternate the shared face's signs: (0,0) and (1,1) one side, the rest the other.
+                for (c, sign) in [(4, 1.0), (5, -1.0), (7, 1.0), (6, -1.0)] {
+                    grid[c] = sign * grid[c].abs().max(1e-3);
+                }
             }
+            let cube = |z0: usize| -> [f32; 8] { std::array::from_fn(|c| grid[c + 4 * z0]) };
+            // The face's cuts as pairs of grid edges (start corner on the grid, axis).
+            let cuts = |z0: usize, face: usize| {
+                let values = cube(z0);
+                let pattern = (0..8).fold(0u8, |m, c| m | u8::from(values[c] < 0.0) << c);
+                let (tris, _) = table.entry(pattern, table.decide(pattern, &values));
+                let on_face = |v: u8| v < 12 && edge_faces(v as usize) >> face & 1 == 1;
+                let global = |v: u8| {
+                    let (s, axis) = edge(v as usize);
+                    (s as usize + 4 * z0, axis)
+                };
+                let mut out: Vec<_> = tris
+                    .iter()
+                    .flat_map(|t| [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])])
+                    .filter(|&(a, b)| on_face(a) && on_face(b))
+                    .map(|(a, b)| (global(a), global(b)))
+                    .collect();
+                out.sort();
+                (out, table.ambiguous[pattern as usize] >> face & 1 == 1)
+            };
+            let (below, amb) = cuts(0, 5);
+            let (above, _) = cuts(1, 4);
+            let mut back: Vec<_> = above.iter().map(|&(a, b)| (b, a)).collect();
+            back.sort();
+            assert_eq!(below, back, "{grid:?}");
+            ambiguous += usize::from(amb);
         }
+        assert!(ambiguous > 10_000, "{ambiguous}");
     }
 }

@@ -393,9 +393,8 @@ fn smoothing_evens_a_balls_wall_without_shrinking_it() {
     assert_clean_sphere_like(&smooth);
 }
 
-/// White noise: every sign pattern and every way of deciding its ambiguous faces, many times
-/// over, with neighbouring cubes deciding their shared faces. The surface is still closed,
-/// manifold and outward.
+/// White noise: about 1,700 cubes of random sign patterns, many with ambiguous faces, each
+/// decided by both cubes sharing it. The surface is still closed, manifold and outward.
 #[test]
 fn noise_is_meshed_closed_manifold_and_outward() {
     let dims = [14usize, 11, 13];

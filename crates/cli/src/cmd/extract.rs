@@ -23,6 +23,7 @@ use crate::progress::Progress;
                         lumen extract scan.stl -o scan.csv --repair --weld-tolerance 1e-4\n  \
                         lumen extract intestine.ply -o path.csv --inlet 12.5,-40,80\n  \
                         lumen extract small_intestine.ply -o path.csv --trunk\n  \
+                        lumen extract colon_segments.vtk -o path.csv --chain\n  \
                         lumen extract aorta.vtp -o aorta_cl.vtp\n  \
                         lumen extract ct_seg.nii.gz --label colon -o colon.csv --trunk\n  \
                         lumen extract levelset.mha --iso 0 -o vessel.vtp\n  \
