@@ -159,34 +159,24 @@ pub fn extract_tree_with_topology(
         };
         return extract_tree_with_topology(&trimmed, &t, &Options { inlet, ..options.clone() });
     }
-    let small: Vec<usize> =
-        small(loops).into_iter().filter(|&l| holes::fillable(topology, loops, l)).collect();
-    if small.is_empty() {
+    let fill: Vec<usize> = small(loops)
+        .into_iter()
+        .filter(|&l| {
+            holes::fillable(topology, loops, l) && holes::is_hole(mesh, topology, loops.group(l))
+        })
+        .collect();
+    if fill.is_empty() {
         return extract_as_is(mesh, topology, options);
     }
-    let with_filled = |fill: &[usize]| -> Result<CenterlineTree, CenterlineError> {
-        let patched = holes::filled(mesh, loops, fill)?;
-        let topology = Topology::build(&patched)?;
-        // The named loop's number among the loops left open.
-        let inlet = match options.inlet {
-            Some(Inlet::Loop(n)) => Some(Inlet::Loop(n - fill.iter().filter(|&&l| l < n).count())),
-            other => other,
-        };
-        extract_as_is(&patched, &topology, &Options { inlet, ..options.clone() })
+    let patched = holes::filled(mesh, loops, &fill)?;
+    let patched_topology = Topology::build(&patched)?;
+    // The named loop's number among the loops left open.
+    let inlet = match options.inlet {
+        Some(Inlet::Loop(n)) => Some(Inlet::Loop(n - fill.iter().filter(|&&l| l < n).count())),
+        other => other,
     };
-    let as_is = || extract_as_is(mesh, topology, options);
-    let Ok(tree) = with_filled(&small) else {
-        return as_is();
-    };
-    let fill: Vec<usize> =
-        small.iter().copied().filter(|&l| holes::is_hole(mesh, loops.group(l), &tree)).collect();
-    if fill.len() == small.len() {
-        Ok(tree)
-    } else if fill.is_empty() {
-        as_is()
-    } else {
-        with_filled(&fill).or_else(|_| as_is())
-    }
+    extract_as_is(&patched, &patched_topology, &Options { inlet, ..options.clone() })
+        .or_else(|_| extract_as_is(mesh, topology, options))
 }
 
 /// [`extract_tree_with_topology`] with every boundary loop an opening.

@@ -1,21 +1,22 @@
 //! Holes are not openings. A fin (a face standing on an edge, its rim a boundary loop) is
-//! dropped; a boundary loop of a few vertices left by a repair (a dropped face) is judged by
-//! its size against the tube's radius there: such loops are closed by a fan, the centerline is
-//! extracted, and a loop narrower than half the section radius of the centerline beside it
-//! stays closed, while one that is not (the end of a tube meshed very coarsely) is an opening
-//! after all.
+//! dropped; a boundary loop of a few vertices left by a repair (dropped faces) is judged by
+//! its size against the tube's radius there: such loops are closed by a fan, the centerline
+//! is extracted, and a loop narrower than the tube's radius beside it stays closed, while one
+//! that is not (the end of a tube meshed very coarsely) is an opening after all.
+
+use std::collections::HashSet;
 
 use glam::DVec3;
 use lumen_mesh::{Csr, FaceId, HalfEdgeId, Mesh, Topology, VertexId};
 
-use crate::{CenterlineError, CenterlineTree};
+use crate::CenterlineError;
 
 /// Loops of at most this many vertices are judged; larger ones are openings.
-pub(crate) const SMALL_LOOP: usize = 8;
+pub(crate) const SMALL_LOOP: usize = 16;
 
-/// A judged loop is a hole when its diameter is under this fraction of the section radius
-/// of the centerline point nearest it.
-const HOLE: f64 = 0.5;
+/// A front from a hole spreads to about three times its width in a diameter's travel (the
+/// hole's width plus the travel); beyond an opening it stays about as wide.
+const SPREAD: f64 = 2.0;
 
 /// The fins on loops `which`: faces with two external edges whose third edge bounds three or
 /// more faces (a triangle a repair left standing on an edge), ascending.
@@ -53,9 +54,24 @@ pub(crate) fn without(mesh: &Mesh, fins: &[FaceId]) -> Result<Mesh, CenterlineEr
     Ok(Mesh::new(mesh.positions.clone(), triangles)?)
 }
 
-/// Whether loop `l` can be filled: at least three distinct vertices, and closed (the walk
-/// along the boundary comes back to its start: it stops short at a non-manifold edge, and a
-/// bowtie vertex would be met twice).
+/// A boundary loop as simple cycles: a walk through a bowtie vertex (two holes meeting at a
+/// corner) meets it twice, and is cut there.
+fn cycles(ring: &[VertexId]) -> Vec<Vec<VertexId>> {
+    let mut out = Vec::new();
+    let mut path: Vec<VertexId> = Vec::with_capacity(ring.len());
+    for &v in ring {
+        if let Some(j) = path.iter().position(|&u| u == v) {
+            out.push(path.split_off(j));
+        }
+        path.push(v);
+    }
+    out.push(path);
+    out
+}
+
+/// Whether loop `l` can be filled: closed (the walk along the boundary comes back to its
+/// start; it stops short at a non-manifold edge) and, cut at bowtie vertices, cycles of three
+/// vertices or more.
 pub(crate) fn fillable(topology: &Topology, loops: &Csr<VertexId>, l: usize) -> bool {
     let ring = loops.group(l);
     let (first, last) = (ring[0], ring[ring.len() - 1]);
@@ -64,14 +80,11 @@ pub(crate) fn fillable(topology: &Topology, loops: &Csr<VertexId>, l: usize) -> 
         .iter()
         .zip(topology.targets_from(last))
         .any(|(&h, &t)| t == first && topology.is_boundary(h));
-    let mut sorted = ring.to_vec();
-    sorted.sort_unstable();
-    sorted.dedup();
-    ring.len() >= 3 && closes && sorted.len() == ring.len()
+    closes && cycles(ring).iter().all(|c| c.len() >= 3)
 }
 
-/// `mesh` with each of the loops `which` (each [`fillable`]) closed by a fan from a vertex
-/// added at its centroid, the new faces wound as the faces beside them.
+/// `mesh` with each cycle of the loops `which` (each [`fillable`]) closed by a fan from a
+/// vertex added at its centroid, the new faces wound as the faces beside them.
 pub(crate) fn filled(
     mesh: &Mesh,
     loops: &Csr<VertexId>,
@@ -79,48 +92,66 @@ pub(crate) fn filled(
 ) -> Result<Mesh, CenterlineError> {
     let mut positions = mesh.positions.clone();
     let mut triangles = mesh.triangles.clone();
-    for &l in which {
-        let ring = loops.group(l);
-        let n = ring.len();
-        let c = ring
-            .iter()
-            .map(|&v| DVec3::from(mesh.positions[v.idx()].map(f64::from)))
-            .sum::<DVec3>()
-            / n as f64;
+    for cycle in which.iter().flat_map(|&l| cycles(loops.group(l))) {
+        let n = cycle.len();
+        let c = cycle.iter().map(|&v| at(mesh, v)).sum::<DVec3>() / n as f64;
         let centre = positions.len() as u32;
         positions.push(c.as_vec3().to_array());
-        // The loop runs along its boundary half-edges: each new face takes the edge back.
+        // The cycle runs along its boundary half-edges: each new face takes the edge back.
         for i in 0..n {
-            triangles.push([ring[(i + 1) % n].0, ring[i].0, centre]);
+            triangles.push([cycle[(i + 1) % n].0, cycle[i].0, centre]);
         }
     }
     Ok(Mesh::new(positions, triangles)?)
 }
 
-/// Whether the loop `ring` is a hole beside `tree`: narrower than [`HOLE`] times the section
-/// radius of the tree's point nearest its centroid.
-pub(crate) fn is_hole(mesh: &Mesh, ring: &[VertexId], tree: &CenterlineTree) -> bool {
-    let at = |v: VertexId| DVec3::from(mesh.positions[v.idx()].map(f64::from));
-    let c = ring.iter().map(|&v| at(v)).sum::<DVec3>() / ring.len() as f64;
-    let diameter = ring
-        .iter()
-        .flat_map(|&a| ring.iter().map(move |&b| at(a).distance(at(b))))
-        .fold(0.0, f64::max);
-    let nearest =
-        tree.branches.iter().flat_map(|b| b.points.iter().zip(&b.section_radii)).min_by(|x, y| {
-            c.distance_squared((*x.0).into()).total_cmp(&c.distance_squared((*y.0).into()))
-        });
-    nearest.is_some_and(|(_, &r)| diameter < HOLE * r)
+fn at(mesh: &Mesh, v: VertexId) -> DVec3 {
+    DVec3::from(mesh.positions[v.idx()].map(f64::from))
+}
+
+/// Whether the loop `ring` is holes in a wall rather than an opening of a tube, judged on
+/// the surface around each of its cycles: a front run out from the cycle for about its
+/// diameter (in hops of its own edges' length) is a section of the tube beyond an opening,
+/// about as wide as the opening, but a ring round a hole in a wall, about three times the
+/// hole's width.
+pub(crate) fn is_hole(mesh: &Mesh, topology: &Topology, ring: &[VertexId]) -> bool {
+    cycles(ring).iter().all(|cycle| {
+        let n = cycle.len();
+        let c = cycle.iter().map(|&v| at(mesh, v)).sum::<DVec3>() / n as f64;
+        let width = cycle.iter().map(|&v| at(mesh, v).distance(c)).fold(0.0, f64::max);
+        let edge =
+            (0..n).map(|i| at(mesh, cycle[i]).distance(at(mesh, cycle[(i + 1) % n]))).sum::<f64>()
+                / n as f64;
+        let hops = ((2.0 * width / edge.max(f64::MIN_POSITIVE)).ceil() as usize).clamp(1, 4 * n);
+        let mut seen: HashSet<VertexId> = cycle.iter().copied().collect();
+        let mut front: Vec<VertexId> = cycle.clone();
+        for _ in 0..hops {
+            let mut next = Vec::new();
+            for &v in &front {
+                topology.for_each_neighbour(v, |u| {
+                    if seen.insert(u) {
+                        next.push(u);
+                    }
+                });
+            }
+            if next.is_empty() {
+                break;
+            }
+            front = next;
+        }
+        // The front's width, against the cycle's.
+        let centre = front.iter().map(|&v| at(mesh, v)).sum::<DVec3>() / front.len() as f64;
+        let spread = front.iter().map(|&v| at(mesh, v).distance(centre)).fold(0.0, f64::max);
+        spread > SPREAD * width
+    })
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::{Centerline, Method};
 
-    /// An open cylinder of radius 1 along z: `rings` rings of `m` vertices, `dz` apart; and
-    /// its axis, of section radius 1.
-    fn cylinder(rings: u32, m: u32, dz: f32) -> (Mesh, CenterlineTree) {
+    /// An open cylinder of radius 1 along z: `rings` rings of `m` vertices, `dz` apart.
+    fn cylinder(rings: u32, m: u32, dz: f32) -> Mesh {
         let positions = (0..rings * m)
             .map(|i| {
                 let t = (i % m) as f32 / m as f32 * std::f32::consts::TAU;
@@ -135,32 +166,41 @@ mod tests {
                 triangles.push([a, b + m, a + m]);
             }
         }
-        let axis = Centerline::new(
-            (0..rings).map(|i| [0.0, 0.0, (i as f32 * dz) as f64]).collect(),
-            vec![1.0; rings as usize],
-            Method::Planar,
-        );
-        (Mesh::new(positions, triangles).unwrap(), CenterlineTree::single(axis))
+        Mesh::new(positions, triangles).unwrap()
+    }
+
+    #[test]
+    fn a_loop_through_a_bowtie_vertex_is_cut_into_its_cycles() {
+        let v = |i: u32| VertexId(i);
+        let ring = [v(9), v(1), v(2), v(9), v(3), v(4)];
+        assert_eq!(cycles(&ring), [vec![v(9), v(1), v(2)], vec![v(9), v(3), v(4)]]);
+        assert_eq!(cycles(&ring[..3]), [vec![v(9), v(1), v(2)]]);
     }
 
     #[test]
     fn a_coarse_tubes_ends_are_openings() {
-        let (mesh, tree) = cylinder(12, 6, 0.5);
+        let mesh = cylinder(12, 6, 0.5);
         let topology = Topology::build(&mesh).unwrap();
         let loops = topology.boundary_loops();
         assert_eq!(loops.len(), 2);
-        assert!((0..2).all(|l| loops.group(l).len() == 6 && !is_hole(&mesh, loops.group(l), &tree)));
+        for l in 0..2 {
+            assert_eq!(loops.group(l).len(), 6);
+            assert!(fillable(&topology, loops, l) && !is_hole(&mesh, &topology, loops.group(l)));
+        }
     }
 
     #[test]
     fn a_dropped_face_is_a_hole_and_is_filled_as_its_neighbours_are_wound() {
-        let (mut mesh, tree) = cylinder(40, 48, 0.1);
+        let mut mesh = cylinder(40, 48, 0.1);
         mesh.triangles.remove(48 * 2 * 20);
         let topology = Topology::build(&mesh).unwrap();
         let loops = topology.boundary_loops();
         let hole: Vec<usize> = (0..loops.len()).filter(|&l| loops.group(l).len() == 3).collect();
         assert_eq!((loops.len(), hole.len()), (3, 1));
-        assert!(is_hole(&mesh, loops.group(hole[0]), &tree));
+        assert!(is_hole(&mesh, &topology, loops.group(hole[0])));
+        // The ends (48 vertices) judged as a hole would be: openings.
+        let ends = (0..3).filter(|l| !hole.contains(l));
+        assert!(ends.into_iter().all(|l| !is_hole(&mesh, &topology, loops.group(l))));
         let patched = filled(&mesh, loops, &hole).unwrap();
         let t = Topology::build(&patched).unwrap();
         assert_eq!(t.boundary_loops().len(), 2);

@@ -300,7 +300,18 @@ fn handles(mesh: &lumen_mesh::Mesh, topology: &Topology) -> usize {
         .count() as i64;
     let faces = (mesh.face_count() - topology.degenerate_faces().len()) as i64;
     let euler = vertices - topology.edge_count() as i64 + faces;
-    ((2 - topology.boundary_loops().len() as i64 - euler) / 2).max(0) as usize
+    // A loop through a vertex twice (two holes meeting at a corner) bounds two holes.
+    let loops = topology.boundary_loops();
+    let holes: usize = (0..loops.len())
+        .map(|l| {
+            let mut vs = loops.group(l).to_vec();
+            let n = vs.len();
+            vs.sort_unstable();
+            vs.dedup();
+            1 + n - vs.len()
+        })
+        .sum();
+    ((2 - holes as i64 - euler) / 2).max(0) as usize
 }
 
 /// A piece under this fraction of the largest one's triangles is skipped (and counted).
