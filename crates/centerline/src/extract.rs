@@ -106,8 +106,9 @@ pub fn extract_tree(mesh: &Mesh, options: &Options) -> Result<CenterlineTree, Ce
 /// start, each refined on its own; the junction is where their axes meet. A non-branching
 /// tube is one branch, the same as [`extract_with_topology`] gives.
 ///
-/// A loop of a few vertices (a hole a repair left, the rim of a fin) is no opening when it is
-/// narrower than half the tube's radius beside it: it is closed by a fan first.
+/// A fin (a face standing on an edge, its rim a loop) is dropped, and a loop of a few
+/// vertices that is a hole in a wall rather than an opening of the tube (a face a repair
+/// dropped) is closed by a fan first.
 pub fn extract_tree_with_topology(
     mesh: &Mesh,
     topology: &Topology,
@@ -127,19 +128,19 @@ pub fn extract_tree_with_topology(
             .filter(|&l| loops.group(l).len() <= holes::SMALL_LOOP && Some(l) != named)
             .collect()
     };
-    let fins = holes::fins(mesh, topology, loops, &small(loops));
-    if !fins.is_empty() {
-        // Fins off, until none is left (a face can stand on a fin).
-        let mut trimmed = holes::without(mesh, &fins)?;
-        let mut t = Topology::build(&trimmed)?;
-        loop {
-            let fins = holes::fins(&trimmed, &t, t.boundary_loops(), &small(t.boundary_loops()));
-            if fins.is_empty() {
-                break;
-            }
-            trimmed = holes::without(&trimmed, &fins)?;
-            t = Topology::build(&trimmed)?;
+    // Fins off, until none is left (a face can stand on a fin).
+    let mut trimmed: Option<(Mesh, Topology)> = None;
+    loop {
+        let (m, t) = trimmed.as_ref().map_or((mesh, topology), |(m, t)| (m, t));
+        let fins = holes::fins(m, t, t.boundary_loops(), &small(t.boundary_loops()));
+        if fins.is_empty() {
+            break;
         }
+        let m = holes::without(m, &fins)?;
+        let t = Topology::build(&m)?;
+        trimmed = Some((m, t));
+    }
+    if let Some((trimmed, t)) = trimmed {
         // The named loop found again by a vertex of it: the fins' rims leave the numbering.
         let inlet = match named {
             Some(n) if n < loops.len() => {

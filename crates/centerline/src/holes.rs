@@ -1,8 +1,7 @@
 //! Holes are not openings. A fin (a face standing on an edge, its rim a boundary loop) is
-//! dropped; a boundary loop of a few vertices left by a repair (dropped faces) is judged by
-//! its size against the tube's radius there: such loops are closed by a fan, the centerline
-//! is extracted, and a loop narrower than the tube's radius beside it stays closed, while one
-//! that is not (the end of a tube meshed very coarsely) is an opening after all.
+//! dropped; a boundary loop of a few vertices (faces a repair dropped) is judged on the
+//! surface around it, a hole in a wall or the opening of a tube (even a coarsely meshed one),
+//! and a hole is closed by a fan before the centerline is extracted.
 
 use std::collections::HashSet;
 
@@ -198,7 +197,7 @@ mod tests {
         let hole: Vec<usize> = (0..loops.len()).filter(|&l| loops.group(l).len() == 3).collect();
         assert_eq!((loops.len(), hole.len()), (3, 1));
         assert!(is_hole(&mesh, &topology, loops.group(hole[0])));
-        // The ends (48 vertices) judged as a hole would be: openings.
+        // The two ends (48 vertices each), judged the same way, are openings.
         let ends = (0..3).filter(|l| !hole.contains(l));
         assert!(ends.into_iter().all(|l| !is_hole(&mesh, &topology, loops.group(l))));
         let patched = filled(&mesh, loops, &hole).unwrap();

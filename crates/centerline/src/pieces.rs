@@ -4,6 +4,7 @@
 
 use glam::DVec3;
 
+use crate::cycles::find;
 use crate::{Centerline, CenterlineTree};
 
 /// A point runs inside a tube already kept when it lies within this fraction of its own
@@ -88,21 +89,14 @@ pub fn chained(forest: &CenterlineTree) -> CenterlineTree {
         .map(|(a, b)| (end(a).distance(end(b)), a, b))
         .collect();
     pairs.sort_by(|x, y| x.0.total_cmp(&y.0));
-    let mut set: Vec<usize> = (0..k).collect();
-    let find = |set: &mut Vec<usize>, mut x: usize| {
-        while set[x] != x {
-            set[x] = set[set[x]];
-            x = set[x];
-        }
-        x
-    };
+    let mut dsu: Vec<u32> = (0..k as u32).collect();
     let mut link = vec![usize::MAX; 2 * k];
     for (_, a, b) in pairs {
-        let (ra, rb) = (find(&mut set, a / 2), find(&mut set, b / 2));
+        let (ra, rb) = (find(&mut dsu, (a / 2) as u32), find(&mut dsu, (b / 2) as u32));
         if ra != rb && link[a] == usize::MAX && link[b] == usize::MAX {
             link[a] = b;
             link[b] = a;
-            set[ra] = rb;
+            dsu[ra as usize] = rb;
         }
     }
     // Walk from a free end; run the other way if that takes path 0 backwards.

@@ -161,12 +161,13 @@ impl CubeTable {
                     _ => unreachable!("a face is crossed twice or four times"),
                 }
             };
-            let axis = f / 2;
-            let normal = [0, 1, 2].map(|a| if a != axis { 0.0 } else { [-1.0, 1.0][f % 2] });
+            // In the face's own axes (u, v), counter-clockwise seen from +a: seen from
+            // outside the cube, the other way round on the face at side 0.
+            let (u, v) = ((f / 2 + 1) % 3, (f / 2 + 2) % 3);
             for (a, b, c) in cuts {
                 let (p, r, k) = (midpoint(a), midpoint(b), corner_point(c));
-                let d = sub(r, p);
-                let on_left = dot(cross(d, sub(k, p)), normal) > 0.0;
+                let turn = (r[u] - p[u]) * (k[v] - p[v]) - (r[v] - p[v]) * (k[u] - p[u]);
+                let on_left = (turn > 0.0) == (f % 2 == 1);
                 // Corner `c` is on the cut's inside side when it is an inside corner.
                 let (from, to) = if on_left == inside(c) { (a, b) } else { (b, a) };
                 next[from] = to;
@@ -221,18 +222,6 @@ impl CubeTable {
             }
         }
     }
-}
-
-fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
-}
-
-fn cross(u: [f64; 3], w: [f64; 3]) -> [f64; 3] {
-    [u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]]
-}
-
-fn dot(u: [f64; 3], w: [f64; 3]) -> f64 {
-    u[0] * w[0] + u[1] * w[1] + u[2] * w[2]
 }
 
 #[cfg(test)]
