@@ -12,6 +12,7 @@ pub fn code_for(err: &anyhow::Error) -> ExitCode {
             || e.is::<lumen_centerline::CenterlineError>()
             || e.is::<lumen_synth::SynthError>()
             || e.is::<lumen_volume::VolumeError>()
+            || e.is::<lumen_pipeline::PipelineError>()
             || e.is::<BadInput>()
     });
     ExitCode::from(if bad_input { 2 } else { 1 })

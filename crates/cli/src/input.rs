@@ -3,12 +3,9 @@
 use std::path::Path;
 
 use anyhow::{Context, Result};
-use lumen_mesh::Mesh;
-use lumen_volume::{
-    surface_of_file, Frame, ReadOptions, Side, Smoothing, SurfaceRequest, VolumeFormat,
-};
-
-use crate::exit::BadInput;
+use lumen_pipeline::VolumeOptions;
+pub use lumen_pipeline::{is_volume, Input};
+use lumen_volume::{Frame, Side};
 
 /// The options of a volume input (NIfTI, NRRD, MetaImage); a mesh input takes none.
 #[derive(clap::Args, Clone, Debug)]
@@ -58,48 +55,21 @@ fn parse_frame(s: &str) -> Result<Frame, String> {
     }
 }
 
-/// Whether `path` names a volume file (by its extension).
-pub fn is_volume(path: &Path) -> bool {
-    VolumeFormat::from_path(path).is_some()
-}
-
-/// A read input: its triangles, and the frame of a volume's.
-pub struct Input {
-    pub mesh: Mesh,
-    /// The frame the coordinates are in: a volume's, or the one a mesh file names.
-    pub frame: Option<Frame>,
+impl VolumeArgs {
+    /// The library's options.
+    pub fn options(&self) -> VolumeOptions {
+        VolumeOptions {
+            label: self.label.clone(),
+            iso: self.iso.map(|v| (v, self.inside.0)),
+            frame: self.frame,
+            smooth: self.smooth,
+            max_volume_gib: self.max_volume_gib,
+        }
+    }
 }
 
 /// Reads a mesh, or meshes a volume as `args` say.
 pub fn read_input(path: &Path, args: &VolumeArgs) -> Result<Input> {
-    let context = || format!("reading {}", path.display());
-    if !is_volume(path) {
-        if args.label.is_some() || args.iso.is_some() || args.frame.is_some() || args.smooth {
-            return Err(BadInput(format!(
-                "{}: --label, --iso, --frame and --smooth are for volumes (.nii, .nii.gz, .nrrd, \
-                 .nhdr, .mha, .mhd)",
-                path.display()
-            ))
-            .into());
-        }
-        let mesh = lumen_io::read_mesh(path).with_context(context)?;
-        let frame = lumen_io::declared_frame(path).and_then(|f| parse_frame(f).ok());
-        return Ok(Input { mesh, frame });
-    }
-    if !(args.max_volume_gib.is_finite() && args.max_volume_gib > 0.0) {
-        return Err(BadInput(format!(
-            "--max-volume-gib {}: must be positive",
-            args.max_volume_gib
-        ))
-        .into());
-    }
-    let request = SurfaceRequest {
-        label: args.label.clone(),
-        iso: args.iso.map(|v| (v, args.inside.0)),
-        frame: args.frame,
-        smooth: args.smooth.then(Smoothing::default),
-        read: ReadOptions { max_bytes: (args.max_volume_gib * (1u64 << 30) as f64) as u64 },
-    };
-    let surface = surface_of_file(path, &request).with_context(context)?;
-    Ok(Input { mesh: surface.mesh, frame: Some(surface.frame) })
+    lumen_pipeline::read_input(path, &args.options())
+        .with_context(|| format!("reading {}", path.display()))
 }

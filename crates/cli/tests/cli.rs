@@ -365,3 +365,61 @@ fn a_missing_baseline_program_is_a_usage_error_before_any_mesh_is_made() {
     assert!(stderr.contains("/nonexistent/lumen"), "{stderr}");
     assert!(!cache.exists(), "the cache was made");
 }
+
+#[test]
+fn list_shares_cover_every_input_exactly_once() {
+    let dir = scratch("shares-in");
+    std::fs::create_dir_all(&dir).unwrap();
+    let mut names = Vec::new();
+    for i in 0..7 {
+        let path = dir.join(format!("m{i}.ply"));
+        if i == 0 {
+            synth_helix(&path, false);
+        } else {
+            std::fs::copy(dir.join("m0.ply"), &path).unwrap();
+        }
+        names.push(path);
+    }
+    let list = dir.join("cohort.txt");
+    let lines: Vec<String> = names.iter().map(|p| p.display().to_string()).collect();
+    std::fs::write(&list, format!("# seven copies\n\n{}\n", lines.join("\n"))).unwrap();
+    let mut seen = Vec::new();
+    for part in 0..3 {
+        let out_dir = scratch(&format!("shares-out-{part}"));
+        let out = lumen(&[
+            "extract",
+            "--list",
+            list.to_str().unwrap(),
+            "--num-parts",
+            "3",
+            "--part-id",
+            &part.to_string(),
+            "--out-dir",
+            out_dir.to_str().unwrap(),
+            "--json",
+        ]);
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        let rows = json["results"].as_array().unwrap();
+        assert!((2..=3).contains(&rows.len()), "share {part}: {} inputs", rows.len());
+        assert_eq!(std::fs::read_dir(&out_dir).unwrap().count(), rows.len());
+        seen.extend(rows.iter().map(|r| r["input"].as_str().unwrap().to_string()));
+    }
+    assert_eq!(seen, lines, "every listed input once, in order");
+    let out = lumen(&[
+        "extract",
+        "--list",
+        list.to_str().unwrap(),
+        "--num-parts",
+        "3",
+        "--part-id",
+        "3",
+        "--out-dir",
+        scratch("shares-bad").to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--part-id 3"));
+    let missing = lumen(&["extract", "--list", "/nonexistent/list.txt", "--out-dir", "/tmp/x"]);
+    assert_eq!(missing.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&missing.stderr).contains("/nonexistent/list.txt"));
+}

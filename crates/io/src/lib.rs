@@ -60,6 +60,7 @@ pub use read::{read_mesh, read_mesh_bytes, Format};
 pub use vtk::polydata::{DataArray, PolyData};
 pub use vtk::{read_polydata, read_polydata_bytes};
 pub use write_centerline::{
-    write_centerline, write_centerline_to, write_tree, write_tree_to, CenterlineFormat, InputCounts,
+    summary, write_centerline, write_centerline_to, write_tree, write_tree_to, CenterlineFormat,
+    InputCounts,
 };
 pub use write_mesh::{write_mesh, write_mesh_in_frame, write_mesh_to, MeshEncoding};

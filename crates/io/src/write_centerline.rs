@@ -247,6 +247,30 @@ element edge {}\nproperty int vertex1\nproperty int vertex2\nend_header\n",
     Ok(())
 }
 
+/// The `summary` of the JSON output: length, counts, each branch's geometry, the method,
+/// the input's size and frame.
+pub fn summary(tree: &CenterlineTree, input: &InputCounts) -> serde_json::Value {
+    let branches = &tree.branches;
+    serde_json::json!({
+        "length": tree.length(),
+        "point_count": tree.point_count(),
+        "branch_count": branches.len(),
+        "junction_count": tree.junctions.len(),
+        "cycles_cut": tree.cycles_cut,
+        "branch_geometry": branches.iter().map(|cl| {
+            let g = cl.branch_geometry();
+            serde_json::json!({
+                "length": g.length,
+                "tortuosity": g.tortuosity,
+                "mean_curvature": g.mean_curvature,
+            })
+        }).collect::<Vec<_>>(),
+        "method": branches.first().map_or("none", |cl| cl.method.name()),
+        "input": { "vertices": input.vertices, "triangles": input.triangles },
+        "frame": input.frame,
+    })
+}
+
 fn json(w: &mut dyn Write, tree: &CenterlineTree, input: &InputCounts) -> io::Result<()> {
     let branches = &tree.branches;
     let arrays = |cl: &Centerline, parent: Option<usize>| {
@@ -275,24 +299,7 @@ fn json(w: &mut dyn Write, tree: &CenterlineTree, input: &InputCounts) -> io::Re
         .iter()
         .map(|j| serde_json::json!({"point": j.point, "parent": j.parent, "children": j.children}))
         .collect();
-    value["summary"] = serde_json::json!({
-        "length": tree.length(),
-        "point_count": tree.point_count(),
-        "branch_count": branches.len(),
-        "junction_count": tree.junctions.len(),
-        "cycles_cut": tree.cycles_cut,
-        "branch_geometry": branches.iter().map(|cl| {
-            let g = cl.branch_geometry();
-            serde_json::json!({
-                "length": g.length,
-                "tortuosity": g.tortuosity,
-                "mean_curvature": g.mean_curvature,
-            })
-        }).collect::<Vec<_>>(),
-        "method": branches.first().map_or("none", |cl| cl.method.name()),
-        "input": { "vertices": input.vertices, "triangles": input.triangles },
-        "frame": input.frame,
-    });
+    value["summary"] = summary(tree, input);
     serde_json::to_writer_pretty(&mut *w, &value)?;
     writeln!(w)
 }

@@ -5,12 +5,12 @@ use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
-use lumen_io::{CenterlineFormat, Format};
+use lumen_io::CenterlineFormat;
+use lumen_pipeline::is_input;
 use rayon::prelude::*;
 
 use crate::cmd::extract::{default_output, extract_file, Args, Report};
 use crate::exit::BadInput;
-use crate::input::is_volume;
 
 /// Extracts every input into `dir`; an error only for bad arguments or if any input failed.
 pub fn run(args: &Args, dir: &Path) -> Result<()> {
@@ -21,7 +21,11 @@ pub fn run(args: &Args, dir: &Path) -> Result<()> {
         ))
         .into());
     }
-    let inputs = expand(&args.meshes)?;
+    let mut named = args.meshes.clone();
+    if let Some(list) = &args.list {
+        named.extend(read_list(list)?);
+    }
+    let inputs = expand(&named)?;
     if inputs.is_empty() {
         return Err(BadInput(
             "no mesh or volume files (.ply, .stl, .obj, .vtk, .vtp, .nii, .nrrd, .mha, ...) among \
@@ -45,6 +49,14 @@ pub fn run(args: &Args, dir: &Path) -> Result<()> {
             .into());
         }
     }
+    // Checked over the whole list, so that no two shares write one file either.
+    let (inputs, outputs) = match (args.num_parts, args.part_id) {
+        (Some(parts), Some(part)) => (
+            lumen_pipeline::share(&inputs, parts, part)?.to_vec(),
+            lumen_pipeline::share(&outputs, parts, part)?.to_vec(),
+        ),
+        _ => (inputs, outputs),
+    };
     std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
     let results: Vec<Result<Report>> =
         inputs.par_iter().zip(&outputs).map(|(m, out)| extract_file(args, m, out)).collect();
@@ -60,6 +72,18 @@ pub fn run(args: &Args, dir: &Path) -> Result<()> {
     Ok(())
 }
 
+/// The paths listed in `file`, one per line; blank lines and `#` comments skipped.
+fn read_list(file: &Path) -> Result<Vec<PathBuf>> {
+    let text = std::fs::read_to_string(file)
+        .map_err(|e| BadInput(format!("reading the list {}: {e}", file.display())))?;
+    Ok(text
+        .lines()
+        .map(str::trim)
+        .filter(|l| !l.is_empty() && !l.starts_with('#'))
+        .map(PathBuf::from)
+        .collect())
+}
+
 /// The files named, and the mesh files directly inside the directories named (sorted).
 fn expand(paths: &[PathBuf]) -> Result<Vec<PathBuf>> {
     let mut out = Vec::new();
@@ -68,7 +92,7 @@ fn expand(paths: &[PathBuf]) -> Result<Vec<PathBuf>> {
             let mut found: Vec<PathBuf> = std::fs::read_dir(path)
                 .with_context(|| format!("reading the directory {}", path.display()))?
                 .filter_map(|e| e.ok().map(|e| e.path()))
-                .filter(|p| p.is_file() && (Format::from_path(p).is_some() || is_volume(p)))
+                .filter(|p| p.is_file() && is_input(p))
                 .collect();
             found.sort();
             out.extend(found);

@@ -3,8 +3,7 @@
 use std::path::PathBuf;
 
 use anyhow::Result;
-use lumen_mesh::{Diagnosis, FaceId, Topology, VertexId};
-use serde_json::json;
+use lumen_pipeline::{CheckReport, Problem};
 
 use crate::input::{read_input, VolumeArgs};
 
@@ -34,49 +33,12 @@ const SHOWN: usize = 10;
 /// at least one triangle, one component and no handles.
 pub fn run(args: Args) -> Result<bool> {
     let mesh = read_input(&args.mesh, &args.volume_args)?.mesh;
-    let topology = Topology::build(&mesh)?;
-    let d = Diagnosis::of(&mesh, &topology);
-    let handles: usize = d.components.iter().map(|c| c.handles).sum();
-    // Each problem: its name, its count, and the elements at fault (as plain indices).
-    let listed = |name, ids: Vec<serde_json::Value>| (name, ids.len(), json!(ids));
-    let vertices = |v: &[VertexId]| v.iter().map(|v| json!(v.0)).collect();
-    let faces = |f: &[FaceId]| f.iter().map(|f| json!(f.0)).collect();
-    let pairs = |e: &[[VertexId; 2]]| e.iter().map(|[a, b]| json!([a.0, b.0])).collect();
-    let counted = |name, count| (name, count, json!(null));
-    let problems: Vec<(&str, usize, serde_json::Value)> = vec![
-        listed("non-manifold edges", pairs(&d.non_manifold_edges)),
-        listed("non-manifold vertices", vertices(&d.non_manifold_vertices)),
-        listed("degenerate faces", faces(&d.degenerate_faces)),
-        listed("zero-area faces", faces(&d.zero_area_faces)),
-        listed("duplicated faces", faces(&d.duplicate_faces)),
-        listed("flipped edges", pairs(&d.flipped_edges)),
-        listed("isolated vertices", vertices(&d.isolated_vertices)),
-        counted("no triangles", usize::from(d.components.is_empty())),
-        counted("extra components", d.components.len().saturating_sub(1)),
-        counted("handles", handles),
-    ];
-    let found: Vec<_> = problems.iter().filter(|p| p.1 > 0).collect();
+    let report = CheckReport::of(&mesh)?;
+    let d = &report.diagnosis;
+    let found: Vec<_> = report.found().collect();
     let clean = found.is_empty();
     if args.json {
-        let mut report = serde_json::Map::new();
-        for (name, count, at) in &problems {
-            report.insert(name.replace([' ', '-'], "_"), json!({ "count": count, "at": at }));
-        }
-        let components: Vec<_> = d
-            .components
-            .iter()
-            .map(|c| {
-                json!({ "faces": c.faces, "vertices": c.vertices,
-                        "boundary_loops": c.boundary_loops, "handles": c.handles })
-            })
-            .collect();
-        let value = json!({
-            "file": args.mesh.display().to_string(),
-            "problems": report,
-            "components": components,
-            "summary": { "clean": clean, "problems": found.len(),
-                         "vertices": mesh.vertex_count(), "triangles": mesh.face_count() },
-        });
+        let value = report.to_json(Some(&args.mesh.display().to_string()));
         println!("{}", serde_json::to_string_pretty(&value)?);
         return Ok(clean);
     }
@@ -86,7 +48,7 @@ pub fn run(args: Args) -> Result<bool> {
         mesh.vertex_count(),
         mesh.face_count()
     );
-    for (name, count, at) in &found {
+    for Problem { name, count, at } in &found {
         let list = at.as_array().map(|a| {
             let shown: Vec<String> = a.iter().take(SHOWN).map(|x| x.to_string()).collect();
             let more = if a.len() > SHOWN {
@@ -107,7 +69,7 @@ pub fn run(args: Args) -> Result<bool> {
     if clean {
         println!("clean");
     } else {
-        let names: Vec<&str> = found.iter().map(|p| p.0).collect();
+        let names: Vec<&str> = found.iter().map(|p| p.name).collect();
         println!("{} problem(s): {}", found.len(), names.join(", "));
     }
     Ok(clean)

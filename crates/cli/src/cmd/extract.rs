@@ -4,12 +4,9 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use anyhow::{Context, Result};
-use lumen_centerline::{
-    chained, extract_tree, extract_tree_with_topology, merge_pieces, CenterlineError,
-    CenterlineTree, Inlet, Method, Options,
-};
+use lumen_centerline::{Inlet, Method};
 use lumen_io::{write_tree, InputCounts};
-use lumen_mesh::{repair, Components, RepairOptions, RepairReport, Topology};
+use lumen_pipeline::{describe_repair, extract_with, ExtractOptions, Pieces, Stage};
 
 use crate::exit::BadInput;
 use crate::input::{read_input, VolumeArgs};
@@ -27,13 +24,27 @@ use crate::progress::Progress;
                         lumen extract aorta.vtp -o aorta_cl.vtp\n  \
                         lumen extract ct_seg.nii.gz --label colon -o colon.csv --trunk\n  \
                         lumen extract levelset.mha --iso 0 -o vessel.vtp\n  \
-                        lumen extract scans/ --out-dir centerlines/ --format vtp --json")]
+                        lumen extract scans/ --out-dir centerlines/ --format vtp --json\n  \
+                        lumen extract --list cohort.txt --num-parts 50 --part-id \
+                        $SLURM_ARRAY_TASK_ID --out-dir centerlines/")]
 pub struct Args {
     /// Input meshes (.ply, .stl, .obj, .vtk or .vtp, also .gz) or volumes (.nii, .nii.gz,
     /// .nrrd, .nhdr, .mha, .mhd: meshed at --label or --iso), or directories of them: more
     /// than one, or a directory, is a batch (see --out-dir).
-    #[arg(required = true, value_name = "MESH")]
+    #[arg(required_unless_present = "list", value_name = "MESH")]
     pub(crate) meshes: Vec<PathBuf>,
+    /// Batch: also every input named in FILE, one path per line (blank lines and lines
+    /// starting with # skipped; relative paths from the current directory).
+    #[arg(long, value_name = "FILE", requires = "out_dir")]
+    pub(crate) list: Option<PathBuf>,
+    /// Batch: split the inputs (after --list and directories are expanded, in order) into N
+    /// contiguous shares and extract only share --part-id; every input is in exactly one
+    /// share. For job arrays: `sbatch --array=0-(N-1)` with `--part-id $SLURM_ARRAY_TASK_ID`.
+    #[arg(long, value_name = "N", requires_all = ["part_id", "out_dir"])]
+    pub(crate) num_parts: Option<usize>,
+    /// Batch: which share of --num-parts to extract, from 0.
+    #[arg(long, value_name = "K", requires = "num_parts")]
+    pub(crate) part_id: Option<usize>,
     /// Output centerline of a single input, format by extension: .csv, .ply, .json, .swc,
     /// .obj, .vtp or .mrk.json [default: MESH's name with `_centerline.csv`, in the current
     /// directory].
@@ -120,9 +131,6 @@ pub fn parse_method(s: &str) -> Result<Method, String> {
 }
 
 pub fn run(args: Args) -> Result<()> {
-    if let Some(step) = args.step.filter(|s| !(s.is_finite() && *s > 0.0)) {
-        return Err(BadInput(format!("--step {step}: must be a positive distance")).into());
-    }
     let Some(dir) = &args.out_dir else {
         let [mesh] = &args.meshes[..] else {
             return Err(BadInput(
@@ -197,6 +205,23 @@ impl Report {
     }
 }
 
+impl Args {
+    /// The library's options.
+    fn options(&self) -> ExtractOptions {
+        ExtractOptions {
+            method: self.method,
+            reverse: self.reverse,
+            inlet: self.inlet,
+            repair: self.repair,
+            weld_tolerance: self.weld_tolerance,
+            largest: self.largest,
+            chain: self.chain,
+            trunk: self.trunk,
+            step: self.step,
+        }
+    }
+}
+
 /// Reads, repairs if asked, extracts and writes one mesh's centerline.
 pub fn extract_file(args: &Args, mesh_path: &Path, output: &Path) -> Result<Report> {
     refuse_overwriting_input(mesh_path, output)?;
@@ -205,76 +230,33 @@ pub fn extract_file(args: &Args, mesh_path: &Path, output: &Path) -> Result<Repo
     let start = Instant::now();
     let progress = Progress::start(format!("reading {}", mesh_path.display()), quiet);
     let read = read_input(mesh_path, &args.volume)?;
-    let mut mesh = read.mesh;
     let input = InputCounts {
-        vertices: mesh.vertex_count(),
-        triangles: mesh.face_count(),
+        vertices: read.mesh.vertex_count(),
+        triangles: read.mesh.face_count(),
         frame: read.frame.map(|f| f.name()),
     };
-    let mut notes = Vec::new();
-    if args.repair {
-        progress.stage(format!("repairing {}", mesh_path.display()));
-        let tolerance = args.weld_tolerance.unwrap_or(0.0);
-        if !(tolerance.is_finite() && tolerance >= 0.0) {
-            return Err(
-                BadInput(format!("--weld-tolerance {tolerance}: must be a distance")).into()
-            );
+    let done = extract_with(&read.mesh, &args.options(), &mut |stage| match stage {
+        Stage::Repairing => progress.stage(format!("repairing {}", mesh_path.display())),
+        Stage::Extracting(n) => {
+            progress.stage(format!("extracting the centerline of {n} triangles"))
         }
-        let options = RepairOptions { weld_tolerance: tolerance, ..RepairOptions::default() };
-        let (repaired, report) = repair(&mesh, &options)
-            .with_context(|| format!("repairing {}", mesh_path.display()))?;
-        notes.push(describe(&report));
-        mesh = repaired;
-    }
-    progress.stage(format!("extracting the centerline of {} triangles", mesh.face_count()));
-    let options = Options { method: args.method, reverse: args.reverse, inlet: args.inlet };
-    let topology = Topology::build(&mesh)
-        .map_err(CenterlineError::from)
-        .with_context(|| format!("extracting {}", mesh_path.display()))?;
-    // One tube is the common case: components are only counted when it is not one (or only
-    // the largest is wanted).
-    let context = || format!("extracting {}", mesh_path.display());
-    let split = || -> Result<_> {
-        let (cls, mut pieces) =
-            extract_pieces(&mesh, &options, args.largest).with_context(context)?;
-        pieces.chained = args.chain;
-        Ok((cls, Some(pieces)))
-    };
-    let single = || extract_tree_with_topology(&mesh, &topology, &options);
-    let (mut tree, pieces) = if args.largest && Components::build(&mesh).count() > 1 {
-        split()?
-    } else {
-        match single() {
-            Ok(tree) => (tree, None),
-            Err(CenterlineError::UnsupportedTopology { components, .. }) if components > 1 => {
-                split()?
-            }
-            Err(e) => return Err(anyhow::Error::from(e).context(context())),
-        }
-    };
-    if args.chain && pieces.is_some() {
-        tree = chained(&tree);
-    } else if args.trunk {
-        tree = tree.trunks();
-    }
-    if let Some(step) = args.step {
-        for cl in &mut tree.branches {
-            *cl = cl.resampled(step)?;
-        }
-    }
+    })
+    .with_context(|| format!("extracting {}", mesh_path.display()))?;
+    let mut notes: Vec<String> = done.repair.iter().map(describe_repair).collect();
     // A closed colon often has a spurious tunnel where two loops touch; the extraction cuts
     // it open where it is narrowest.
-    let handles = pieces.is_none().then(|| handles(&mesh, &topology)).filter(|&h| h > 0);
-    if let Some(h) = handles {
+    if done.handles > 0 {
         notes.push(format!(
             "warning: the surface has {h} handle(s) (genus {h}), such as a tunnel where two \
              parts touch; {} cycle(s) round them cut at the narrowest place (`lumen check` for \
              more)",
-            tree.cycles_cut
+            done.tree.cycles_cut,
+            h = done.handles
         ));
     }
     progress.stage(format!("writing {}", output.display()));
-    write_tree(output, &tree, &input).with_context(|| format!("writing {}", output.display()))?;
+    let tree = &done.tree;
+    write_tree(output, tree, &input).with_context(|| format!("writing {}", output.display()))?;
     drop(progress);
     let report = Report {
         branches: tree.len(),
@@ -282,107 +264,20 @@ pub fn extract_file(args: &Args, mesh_path: &Path, output: &Path) -> Result<Repo
         points: tree.point_count(),
         length: tree.length(),
         millis: start.elapsed().as_secs_f64() * 1e3,
-        pieces,
+        pieces: done.pieces,
         notes,
     };
     // A single run ends here: handing ~80 bytes per triangle back to the allocator one buffer
     // at a time would only cost time the kernel spends again when it reclaims the process.
     if !batch {
-        std::mem::forget((mesh, topology));
+        std::mem::forget((read, done.scratch));
     }
     Ok(report)
 }
 
-/// Handles of a one-piece surface, from its Euler characteristic V - E + F = 2 - 2g - b.
-fn handles(mesh: &lumen_mesh::Mesh, topology: &Topology) -> usize {
-    let vertices = (0..mesh.vertex_count() as u32)
-        .filter(|&v| topology.is_used(lumen_mesh::VertexId(v)))
-        .count() as i64;
-    let faces = (mesh.face_count() - topology.degenerate_faces().len()) as i64;
-    let euler = vertices - topology.edge_count() as i64 + faces;
-    // A loop through a vertex twice (two holes meeting at a corner) bounds two holes.
-    let loops = topology.boundary_loops();
-    let holes: usize = (0..loops.len())
-        .map(|l| {
-            let mut vs = loops.group(l).to_vec();
-            let n = vs.len();
-            vs.sort_unstable();
-            vs.dedup();
-            1 + n - vs.len()
-        })
-        .sum();
-    ((2 - holes as i64 - euler) / 2).max(0) as usize
-}
-
-/// A piece under this fraction of the largest one's triangles is skipped (and counted).
-const TINY: f64 = 0.01;
-
-/// What became of a mesh's pieces: the triangle counts of those extracted, largest first,
-/// how many were skipped as tiny, how many dropped as the same tube again, and whether
-/// they were chained into one path.
-struct Pieces {
-    sizes: Vec<usize>,
-    tiny: usize,
-    doubled: usize,
-    chained: bool,
-}
-
-/// Each piece over the tiny threshold (only the largest with `largest`) extracted on its own.
-fn extract_pieces(
-    mesh: &lumen_mesh::Mesh,
-    options: &Options,
-    largest: bool,
-) -> Result<(CenterlineTree, Pieces)> {
-    let mut pieces = Components::build(mesh).pieces(mesh);
-    let biggest = pieces.first().map_or(0, |p| p.face_count());
-    let count = pieces.len();
-    pieces.retain(|p| p.face_count() as f64 >= TINY * biggest as f64);
-    let tiny = count - pieces.len();
-    if largest {
-        pieces.truncate(1);
-    }
-    let mut trees = Vec::with_capacity(pieces.len());
-    for (i, piece) in pieces.iter().enumerate() {
-        let tree = extract_tree(piece, options).with_context(|| {
-            format!("piece {} of {count} ({} triangles)", i + 1, piece.face_count())
-        })?;
-        trees.push(tree);
-    }
-    let (forest, doubled) = merge_pieces(trees);
-    let sizes = pieces.iter().map(|p| p.face_count()).collect();
-    Ok((forest, Pieces { sizes, tiny, doubled, chained: false }))
-}
-
-/// What a repair changed, in one line.
-fn describe(r: &RepairReport) -> String {
-    if r.is_empty() {
-        return "repair: nothing to change".into();
-    }
-    let parts: Vec<String> = [
-        (r.welded_vertices, "vertices welded"),
-        (r.degenerate_faces, "degenerate faces dropped"),
-        (r.duplicate_faces, "duplicated faces dropped"),
-        (r.tiny_components, "tiny components dropped"),
-        (r.tiny_component_faces, "faces in them"),
-        (r.unused_vertices, "unused vertices removed"),
-    ]
-    .iter()
-    .filter(|(n, _)| *n > 0)
-    .map(|(n, what)| format!("{n} {what}"))
-    .collect();
-    format!("repair: {}", parts.join(", "))
-}
-
-/// `NAME_centerline.EXT` for mesh `NAME.ply` (or `NAME.ply.gz`, or volume `NAME.nii.gz` or
-/// `NAME.seg.nrrd`), in the current directory.
+/// `NAME_centerline.EXT` for mesh `NAME.ply`, in the current directory.
 pub fn default_output(mesh: &Path, ext: &str) -> PathBuf {
-    let name = mesh.file_name().map(|s| s.to_string_lossy().into_owned());
-    let name = name.as_deref().unwrap_or("mesh");
-    let name = name.strip_suffix(".gz").or(name.strip_suffix(".GZ")).unwrap_or(name);
-    let stem = Path::new(name).file_stem().map(|s| s.to_string_lossy().into_owned());
-    // Slicer's `NAME.seg.nrrd` is NAME's segmentation.
-    let stem = stem.as_deref().map(|s| s.strip_suffix(".seg").unwrap_or(s));
-    PathBuf::from(format!("{}_centerline.{ext}", stem.unwrap_or("mesh")))
+    lumen_pipeline::output_name(mesh, ext)
 }
 
 /// Refuses an output path that is an input file.

@@ -1,0 +1,29 @@
+"""The native module (Rust, pyo3). Use the functions of `lumen` instead."""
+
+from typing import Any, Dict, List, Optional, Tuple
+
+import numpy as np
+
+__version__: str
+
+def extract_path(path: str, options: Dict[str, Any]) -> Dict[str, Any]: ...
+def extract_arrays(
+    vertices: np.ndarray, faces: np.ndarray, options: Dict[str, Any]
+) -> Dict[str, Any]: ...
+def read_mesh(
+    path: str, options: Dict[str, Any]
+) -> Tuple[np.ndarray, np.ndarray, Optional[str]]: ...
+def check_path(path: str, options: Dict[str, Any]) -> str: ...
+def check_arrays(vertices: np.ndarray, faces: np.ndarray) -> str: ...
+def write_centerline(
+    path: str,
+    data: Dict[str, Any],
+    vertices: int,
+    triangles: int,
+    frame: Optional[str] = None,
+) -> None: ...
+def synth(
+    kind: str, triangles: int, seed: int, closed: bool = False
+) -> Tuple[np.ndarray, np.ndarray, List[Tuple[List[List[float]], List[float], int]]]: ...
+def set_num_threads(threads: Optional[int] = None) -> None: ...
+def _panic_for_test() -> None: ...

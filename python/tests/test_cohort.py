@@ -1,0 +1,87 @@
+"""Cohorts: process_file, Dask and Ray maps, and the CLI's shares for job arrays."""
+
+import os
+
+import pytest
+
+import lumen
+from conftest import run, write_ply
+
+
+@pytest.fixture(scope="module")
+def cohort(tmp_path_factory):
+    """20 meshes, one of them a broken file."""
+    d = tmp_path_factory.mktemp("cohort")
+    paths = []
+    for i in range(20):
+        path = d / f"case{i:02d}.ply"
+        if i == 13:
+            path.write_bytes(b"ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nend_header\n1\n")
+        else:
+            v, f, _ = lumen.synth.helix(triangles=6_000, seed=i + 1)
+            write_ply(path, v, f)
+        paths.append(str(path))
+    return paths
+
+
+def test_process_file_is_idempotent_and_returns_errors(cohort, tmp_path):
+    row = lumen.process_file(cohort[0], tmp_path, format="csv")
+    assert row["status"] == "done" and row["ok"] and row["summary"]["branch_count"] == 1
+    assert os.path.exists(row["output"]) and row["output"].endswith("case00_centerline.csv")
+    written = os.path.getmtime(row["output"])
+    again = lumen.process_file(cohort[0], tmp_path, format="csv")
+    assert again["status"] == "kept" and os.path.getmtime(again["output"]) == written
+    bad = lumen.process_file(cohort[13], tmp_path)
+    assert bad["status"] == "failed" and not bad["ok"] and "case13.ply" in bad["error"]
+    assert not os.path.exists(tmp_path / "case13_centerline.vtp")
+
+
+def check_rows(rows, cohort, out_dir, ext):
+    assert [r["input"] for r in rows] == cohort
+    failed = [r for r in rows if not r["ok"]]
+    assert [r["input"] for r in failed] == [cohort[13]]
+    assert "case13.ply" in failed[0]["error"]
+    outputs = sorted(os.listdir(out_dir))
+    assert len(outputs) == 19 == len({r["output"] for r in rows if r["ok"]})
+    assert all(o.endswith(f"_centerline.{ext}") for o in outputs)
+
+
+def test_dask_local_cluster(cohort, tmp_path):
+    distributed = pytest.importorskip("distributed")
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
+        with distributed.Client(cluster) as client:
+            rows = lumen.distributed.map(cohort, tmp_path, client=client, format="vtp")
+            check_rows(rows, cohort, tmp_path, "vtp")
+            # A second run over the same directory keeps every output.
+            again = lumen.distributed.map(cohort, tmp_path, client=client, format="vtp")
+            assert {r["status"] for r in again if r["ok"]} == {"kept"}
+
+
+def test_ray(cohort, tmp_path):
+    ray = pytest.importorskip("ray")
+    ray.init(num_cpus=2, include_dashboard=False, ignore_reinit_error=True)
+    try:
+        rows = lumen.distributed.map(cohort, tmp_path, engine="ray", format="csv")
+        check_rows(rows, cohort, tmp_path, "csv")
+    finally:
+        ray.shutdown()
+
+
+def test_cli_shares_cover_every_file_once(cohort, lumen_bin, tmp_path):
+    listing = tmp_path / "cohort.txt"
+    listing.write_text("# the cohort\n" + "\n".join(cohort) + "\n\n")
+    seen = []
+    for part in range(3):
+        out = tmp_path / f"part{part}"
+        result = run(lumen_bin, "extract", "--list", listing, "--num-parts", 3, "--part-id", part,
+                     "--out-dir", out, "--json", check=False)
+        import json
+
+        rows = json.loads(result.stdout)["results"]
+        seen += [r["input"] for r in rows]
+        assert result.returncode == (2 if any(not r["ok"] for r in rows) else 0)
+        assert len(os.listdir(out)) == sum(r["ok"] for r in rows)
+    assert sorted(seen) == sorted(cohort) and len(seen) == len(set(seen))
+    bad = run(lumen_bin, "extract", "--list", listing, "--num-parts", 3, "--part-id", 3,
+              "--out-dir", tmp_path / "x", check=False)
+    assert bad.returncode == 2 and "--part-id" in bad.stderr

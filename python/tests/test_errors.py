@@ -1,0 +1,115 @@
+"""Bad input raises MeshError naming what and where; nothing crashes the interpreter."""
+
+import subprocess
+import sys
+import textwrap
+import threading
+import time
+
+import numpy as np
+import pytest
+
+import lumen
+
+
+def test_a_face_out_of_range_names_the_face(helix):
+    v, f, _, _ = helix
+    bad = f.copy()
+    bad[123, 2] = len(v) + 7
+    with pytest.raises(lumen.MeshError, match=r"face 123 refers to vertex \d+") as e:
+        lumen.extract((v, bad))
+    assert isinstance(e.value, ValueError) and isinstance(e.value, lumen.LumenError)
+    negative = f.astype(np.int64)
+    negative[45, 0] = -1
+    with pytest.raises(lumen.MeshError, match="face 45 refers to vertex -1"):
+        lumen.extract((v, negative))
+
+
+def test_bad_arrays_and_files(helix, tmp_path):
+    v, f, _, _ = helix
+    nan = v.copy()
+    nan[9, 1] = np.nan
+    with pytest.raises(lumen.MeshError, match="vertex 9"):
+        lumen.extract((nan, f))
+    with pytest.raises(lumen.MeshError, match="shape"):
+        lumen.extract((v[:, :2], f))
+    with pytest.raises(lumen.MeshError, match="integer"):
+        lumen.extract((v, f + 0.5))
+    with pytest.raises(lumen.MeshError, match="No such file"):
+        lumen.extract(tmp_path / "missing.ply")
+    broken = tmp_path / "broken.ply"
+    broken.write_bytes(b"ply\nformat ascii 1.0\nelement vertex 3\nend_header\n0 0\n")
+    with pytest.raises(lumen.MeshError, match="broken.ply|line|property"):
+        lumen.extract(broken)
+    with pytest.raises(TypeError):
+        lumen.extract(42)
+
+
+def test_a_panic_is_a_lumen_error_not_a_crash():
+    with pytest.raises(lumen.LumenError, match="bug in lumen") as e:
+        lumen._lumen._panic_for_test()
+    assert not isinstance(e.value, lumen.MeshError)
+
+
+def test_hostile_inputs_never_crash_the_interpreter(tmp_path):
+    # In a child process, so that a crash fails this test instead of ending the run.
+    script = textwrap.dedent(
+        f"""
+        import numpy as np, lumen
+        rng = np.random.default_rng(7)
+        for i in range(300):
+            n = int(rng.integers(0, 40))
+            v = rng.normal(size=(n, 3)) * 10.0 ** rng.integers(-3, 30)
+            f = rng.integers(-3, n + 3, size=(int(rng.integers(0, 60)), 3))
+            if i % 7 == 0:
+                v[rng.integers(0, max(n, 1)) % max(n, 1):] = np.inf
+            try:
+                lumen.extract((v, f))
+            except (lumen.MeshError, lumen.LumenError):
+                pass
+            data = rng.integers(0, 256, size=int(rng.integers(0, 400)), dtype=np.uint8).tobytes()
+            for ext, head in (("ply", b"ply\\nformat binary_little_endian 1.0\\n"), ("stl", b""),
+                              ("obj", b"v 0 0 0\\n"), ("vtk", b"# vtk DataFile Version 3.0\\n"),
+                              ("nii", b""), ("nrrd", b"NRRD0004\\n"), ("mha", b"ObjectType = Image\\n")):
+                p = r"{tmp_path}" + f"/x{{i}}.{{ext}}"
+                open(p, "wb").write(head + data)
+                try:
+                    lumen.extract(p)
+                except lumen.MeshError:
+                    pass
+        print("survived")
+        """
+    )
+    out = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True)
+    assert out.returncode == 0 and "survived" in out.stdout, out.stderr[-2000:]
+
+
+def test_importing_lumen_imports_no_mesh_library():
+    code = "import sys, lumen; print([m for m in ('trimesh', 'pyvista', 'meshio', 'vtk', 'dask', 'ray') if m in sys.modules])"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "[]"
+
+
+def test_the_gil_is_released_while_lumen_works():
+    v, f, _ = lumen.synth.colon(triangles=300_000, seed=1)
+    ticks = []
+    done = threading.Event()
+
+    def count():
+        while not done.is_set():
+            ticks.append(time.perf_counter())
+
+    counter = threading.Thread(target=count)
+    counter.start()
+    try:
+        start = time.perf_counter()
+        lumen.extract((v, f), threads=1)
+        end = time.perf_counter()
+    finally:
+        done.set()
+        counter.join()
+    # With the GIL held for the whole extraction the counter would stall; released, it
+    # ticks throughout (the interpreter hands it the GIL every 5 ms at most).
+    during = [t for t in ticks if start < t < end]
+    gaps = np.diff([start, *during, end])
+    assert len(during) > 1000 and gaps.max() < 0.5 * (end - start), (len(during), gaps.max(), end - start)
