@@ -48,6 +48,27 @@ impl Default for ExtractOptions {
     }
 }
 
+impl ExtractOptions {
+    /// Checks the values that have a range, before any input is read.
+    pub fn validate(&self) -> Result<(), PipelineError> {
+        if let Some(step) = self.step.filter(|s| !(s.is_finite() && *s > 0.0)) {
+            return Err(PipelineError::Option {
+                option: "--step",
+                value: step.to_string(),
+                message: "must be a positive distance",
+            });
+        }
+        if let Some(w) = self.weld_tolerance.filter(|w| !(w.is_finite() && *w >= 0.0)) {
+            return Err(PipelineError::Option {
+                option: "--weld-tolerance",
+                value: w.to_string(),
+                message: "must be a distance",
+            });
+        }
+        Ok(())
+    }
+}
+
 /// A piece under this fraction of the largest one's triangles is skipped (and counted).
 pub const TINY: f64 = 0.01;
 
@@ -105,25 +126,12 @@ pub fn extract_with(
     options: &ExtractOptions,
     stage: &mut dyn FnMut(Stage),
 ) -> Result<Extraction, PipelineError> {
-    if let Some(step) = options.step.filter(|s| !(s.is_finite() && *s > 0.0)) {
-        return Err(PipelineError::Option {
-            option: "--step",
-            value: step.to_string(),
-            message: "must be a positive distance",
-        });
-    }
+    options.validate()?;
     let mut scratch = Scratch::default();
     let mut report = None;
     if options.repair {
         stage(Stage::Repairing);
         let tolerance = options.weld_tolerance.unwrap_or(0.0);
-        if !(tolerance.is_finite() && tolerance >= 0.0) {
-            return Err(PipelineError::Option {
-                option: "--weld-tolerance",
-                value: tolerance.to_string(),
-                message: "must be a distance",
-            });
-        }
         let repair_options = RepairOptions { weld_tolerance: tolerance, ..Default::default() };
         let (repaired, r) = repair(mesh, &repair_options).map_err(PipelineError::Repair)?;
         report = Some(r);

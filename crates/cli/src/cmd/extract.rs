@@ -131,6 +131,7 @@ pub fn parse_method(s: &str) -> Result<Method, String> {
 }
 
 pub fn run(args: Args) -> Result<()> {
+    args.options().validate()?;
     let Some(dir) = &args.out_dir else {
         let [mesh] = &args.meshes[..] else {
             return Err(BadInput(
