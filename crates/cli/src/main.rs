@@ -8,7 +8,6 @@ mod cmd;
 mod exit;
 mod input;
 mod progress;
-mod render;
 
 /// Centerlines of tubular triangle meshes (colon, vessels, airways) by 3D-MCE.
 #[derive(Parser)]

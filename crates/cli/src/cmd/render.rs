@@ -1,25 +1,29 @@
-//! `lumen render MESH [CENTERLINE] -o view.{png,svg}`
+//! `lumen render MESH [CENTERLINE] -o view.{png,svg,html}`
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use anyhow::{Context, Result};
-use lumen_centerline::{extract_tree, CenterlineError, CenterlineTree, Method, Options};
+use lumen_centerline::Method;
 use lumen_io::write_atomic;
-use lumen_mesh::{Components, Mesh};
+use lumen_pipeline::{extract, ExtractOptions};
 
 use crate::cmd::extract::{parse_method, refuse_overwriting_input};
 use crate::exit::BadInput;
 use crate::input::{read_input, VolumeArgs};
 use crate::progress::Progress;
-use crate::render::{figure_png, figure_svg, png, read_branches, Branches, RenderError, Style};
+use lumen_render::{
+    figure_png, figure_svg, png, read_branches, view_html, Branches, HtmlStyle, RenderError, Style,
+    DISPLAY_TRIANGLES,
+};
 
 /// Arguments of `lumen render`.
 #[derive(clap::Args)]
 #[command(after_help = "Examples:\n  lumen render colon.ply colon_centerline.csv -o colon.png\n  \
                         lumen render colon.ply -o colon.png            (extracts the centerline)\n  \
                         lumen render aorta.vtp aorta.json -o aorta.svg --size 2400\n  \
-                        lumen render scan.stl vmtk_centerline.vtp -o scan.png --units cm")]
+                        lumen render scan.stl vmtk_centerline.vtp -o scan.png --units cm\n  \
+                        lumen render colon.ply colon_centerline.csv -o colon.html   (3D, in a browser)")]
 pub struct Args {
     /// Input mesh: .ply, .stl, .obj, .vtk or .vtp (also .gz), or a volume: .nii, .nii.gz,
     /// .nrrd, .nhdr, .mha or .mhd (meshed at --label or --iso).
@@ -29,8 +33,9 @@ pub struct Args {
     /// Centerline to draw over it: .csv, .json or .ply as `lumen extract` writes them, or a
     /// VMTK-style .vtp / .vtk [default: extracted from MESH].
     centerline: Option<PathBuf>,
-    /// Output image: .png, or .svg (the shaded surface embedded as an image, the centerline
-    /// and labels as vectors).
+    /// Output image: .png, .svg (the shaded surface embedded as an image, the centerline
+    /// and labels as vectors) or .html (an interactive 3D view in one file: WebGL, nothing
+    /// fetched, opens from file://).
     #[arg(short, long)]
     output: PathBuf,
     /// Image width in pixels (the height follows from the mesh's shape).
@@ -42,6 +47,10 @@ pub struct Args {
     /// Algorithm of the extraction when no CENTERLINE is given (see `lumen extract`).
     #[arg(long, default_value = "planar", value_parser = parse_method)]
     method: Method,
+    /// .html: above this many triangles the surface is reduced for display (the page says
+    /// by how much).
+    #[arg(long, value_name = "N", default_value_t = DISPLAY_TRIANGLES)]
+    display_triangles: usize,
     /// Print nothing on success.
     #[arg(short, long)]
     quiet: bool,
@@ -52,6 +61,7 @@ pub struct Args {
 enum Format {
     Png,
     Svg,
+    Html,
 }
 
 pub fn run(args: Args) -> Result<()> {
@@ -59,9 +69,11 @@ pub fn run(args: Args) -> Result<()> {
     let format = match args.output.extension().and_then(|e| e.to_str()) {
         Some(e) if e.eq_ignore_ascii_case("png") => Format::Png,
         Some(e) if e.eq_ignore_ascii_case("svg") => Format::Svg,
+        Some(e) if e.eq_ignore_ascii_case("html") || e.eq_ignore_ascii_case("htm") => Format::Html,
         _ => return Err(bad(RenderError::UnknownImageFormat { path: args.output.clone() })),
     };
-    if !(crate::render::layout::MIN_WIDTH..=crate::render::layout::MAX_WIDTH).contains(&args.size) {
+    let widths = lumen_render::layout::MIN_WIDTH..=lumen_render::layout::MAX_WIDTH;
+    if !matches!(format, Format::Html) && !widths.contains(&args.size) {
         return Err(bad(RenderError::Width { width: args.size }));
     }
     refuse_overwriting_input(&args.mesh, &args.output)?;
@@ -90,10 +102,10 @@ pub fn run(args: Args) -> Result<()> {
         }
         None => {
             progress.stage(format!("extracting the centerline of {} triangles", mesh.face_count()));
-            let options = Options { method: args.method, ..Options::default() };
-            let tree = extract(&mesh, &options)
+            let options = ExtractOptions { method: args.method, ..ExtractOptions::default() };
+            let done = extract(&mesh, &options)
                 .with_context(|| format!("extracting {}", args.mesh.display()))?;
-            (Branches::from_tree(&tree), format!("extracted, method {}", args.method))
+            (Branches::from_tree(&done.tree), format!("extracted, method {}", args.method))
         }
     };
     progress.stage(format!("drawing {} triangles", mesh.face_count()));
@@ -108,23 +120,35 @@ pub fn run(args: Args) -> Result<()> {
             if branches.len() == 1 { "" } else { "es" }
         ),
     };
-    let (width, height) = match format {
+    let what = match format {
         Format::Png => {
             let image = figure_png(&mesh, &branches, &style).map_err(bad)?;
             write_atomic(&args.output, |w| png::write_png(w, &image))?;
-            (image.width, image.height)
+            format!("{} x {}", image.width, image.height)
         }
         Format::Svg => {
             let svg = figure_svg(&mesh, &branches, &style).map_err(bad)?;
             write_atomic(&args.output, |w| w.write_all(svg.as_bytes()))?;
-            let height = svg_height(&svg);
-            (args.size, height)
+            format!("{} x {}", args.size, svg_height(&svg))
+        }
+        Format::Html => {
+            let html_style = HtmlStyle {
+                title: style.caption.clone(),
+                units: style.units.clone(),
+                max_triangles: args.display_triangles.max(1),
+            };
+            let (page, view) = view_html(&mesh, &branches, &html_style).map_err(bad)?;
+            write_atomic(&args.output, |w| w.write_all(page.as_bytes()))?;
+            match view.shown == view.triangles {
+                true => "WebGL".to_string(),
+                false => format!("WebGL, {} triangles shown", view.shown),
+            }
         }
     };
     drop(progress);
     if !args.quiet {
         println!(
-            "{}: {} triangles, {} centerline branch{} -> {} ({width} x {height}) in {:.0} ms",
+            "{}: {} triangles, {} centerline branch{} -> {} ({what}) in {:.0} ms",
             args.mesh.display(),
             mesh.face_count(),
             branches.len(),
@@ -134,26 +158,6 @@ pub fn run(args: Args) -> Result<()> {
         );
     }
     Ok(())
-}
-
-/// The centerline tree of a mesh, each piece on its own if it is in several (as `lumen
-/// extract` does), pieces under 1% of the largest one's triangles left out.
-fn extract(mesh: &Mesh, options: &Options) -> Result<CenterlineTree> {
-    match extract_tree(mesh, options) {
-        Err(CenterlineError::UnsupportedTopology { components, .. }) if components > 1 => {
-            let mut pieces = Components::build(mesh).pieces(mesh);
-            let largest = pieces.first().map_or(0, |p| p.face_count());
-            pieces.retain(|p| p.face_count() * 100 >= largest);
-            let mut forest = CenterlineTree::roots(Vec::new());
-            for (i, piece) in pieces.iter().enumerate() {
-                forest.append(
-                    extract_tree(piece, options).with_context(|| format!("piece {}", i + 1))?,
-                );
-            }
-            Ok(forest)
-        }
-        other => Ok(other?),
-    }
 }
 
 /// A figure error as the binary reports it: read and write failures as they are, the rest

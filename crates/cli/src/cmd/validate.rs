@@ -12,7 +12,7 @@ use rayon::prelude::*;
 
 use crate::exit::BadInput;
 use crate::progress::Progress;
-use crate::render::{sweep_svg, Series};
+use lumen_render::{sweep_svg, Series};
 
 /// Arguments of `lumen validate`.
 #[derive(clap::Args)]

@@ -4,8 +4,8 @@
 
 use std::fmt::Write;
 
-use super::colormap::hex;
-use super::svg::escape;
+use crate::colormap::hex;
+use crate::svg::escape;
 
 /// One method's errors over the sweep.
 #[derive(Clone, Debug)]

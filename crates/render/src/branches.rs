@@ -10,6 +10,9 @@ pub struct Branches {
     pub points: Vec<[f64; 3]>,
     /// The radius at each point.
     pub radii: Vec<f64>,
+    /// The cross-section's radius at each point, where the source has it (an extraction, a
+    /// CSV or PLY from `lumen extract`); empty otherwise.
+    pub section_radii: Vec<f64>,
     /// Where each branch starts in `points`, and one past the last point.
     pub offsets: Vec<usize>,
 }
@@ -17,7 +20,7 @@ pub struct Branches {
 impl Branches {
     /// No branches.
     pub fn new() -> Self {
-        Self { points: Vec::new(), radii: Vec::new(), offsets: vec![0] }
+        Self { points: Vec::new(), radii: Vec::new(), section_radii: Vec::new(), offsets: vec![0] }
     }
 
     /// The branches of an extracted tree, in its order.
@@ -26,6 +29,7 @@ impl Branches {
         for cl in &tree.branches {
             out.points.extend_from_slice(&cl.points);
             out.radii.extend_from_slice(&cl.radii);
+            out.section_radii.extend_from_slice(&cl.section_radii);
             out.close_branch();
         }
         out

@@ -5,7 +5,8 @@ use std::path::Path;
 
 use serde_json::Value;
 
-use super::{Branches, RenderError};
+use crate::branches::Branches;
+use crate::error::RenderError;
 
 /// The names VMTK and others give the radius array of a VTK centerline.
 const VTK_RADIUS: [&str; 3] = ["MaximumInscribedSphereRadius", "radius", "Radius"];
@@ -53,6 +54,7 @@ type LineError = (usize, String);
 struct Columns {
     xyz: [usize; 3],
     radius: Option<usize>,
+    section: Option<usize>,
     branch: Option<usize>,
 }
 
@@ -62,7 +64,8 @@ impl Columns {
         let [Some(x), Some(y), Some(z)] = ["x", "y", "z"].map(find) else {
             return Err((line, format!("no x, y and z columns among `{}`", names.join(","))));
         };
-        Ok(Self { xyz: [x, y, z], radius: find("radius"), branch: find("branch") })
+        let (radius, section, branch) = (find("radius"), find("section_radius"), find("branch"));
+        Ok(Self { xyz: [x, y, z], radius, section, branch })
     }
 
     /// Adds one row's point to `out`, starting a new branch where the branch id changes.
@@ -82,6 +85,7 @@ impl Columns {
             };
         let p = [number(self.xyz[0])?, number(self.xyz[1])?, number(self.xyz[2])?];
         let r = self.radius.map(number).transpose()?.unwrap_or(0.0);
+        let section = self.section.map(number).transpose()?;
         if let Some(i) = self.branch {
             let field = fields[i].trim();
             let b = field
@@ -94,6 +98,7 @@ impl Columns {
         }
         out.points.push(p);
         out.radii.push(r);
+        out.section_radii.extend(section);
         Ok(())
     }
 }

@@ -2,11 +2,16 @@
 
 use lumen_mesh::Mesh;
 
-use super::colormap::viridis;
-use super::font::draw_text;
-use super::legend::INK;
-use super::raster::{nearest_faces, shade, wound_inward, Shading};
-use super::{png, svg, Branches, Image, Layout, Legend, RenderError};
+use crate::branches::Branches;
+use crate::colormap::viridis;
+use crate::error::RenderError;
+use crate::font::draw_text;
+use crate::image::Image;
+use crate::layout::Layout;
+use crate::legend::Legend;
+use crate::legend::INK;
+use crate::raster::{nearest_faces, shade, wound_inward, Shading};
+use crate::{png, svg};
 
 /// The surface and the centerline are drawn this many times larger and shrunk, which
 /// smooths their edges (4 samples per pixel).

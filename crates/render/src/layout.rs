@@ -1,8 +1,9 @@
 //! Where things go in a figure: three panels side by side at one scale, titles above them,
 //! the colour bar and scale bar below.
 
-use super::font::{text_height, text_width};
-use super::{RenderError, View};
+use crate::error::RenderError;
+use crate::font::{text_height, text_width};
+use crate::view::View;
 
 /// The narrowest figure, in pixels: below it the labels no longer fit.
 pub const MIN_WIDTH: usize = 300;

@@ -1,7 +1,7 @@
 //! Text in PNG figures: the public-domain 8x8 bitmap font of `font8x8`, scaled by whole
 //! pixels so that it stays sharp (SVG figures use real text instead).
 
-use super::Image;
+use crate::image::Image;
 
 /// Glyph cell size in font pixels.
 const CELL: usize = 8;

@@ -2,9 +2,11 @@
 
 use std::fmt::Write;
 
-use super::colormap::{hex, viridis, viridis_stops};
-use super::legend::{tick_anchor, INK};
-use super::{Branches, Layout, Legend};
+use crate::branches::Branches;
+use crate::colormap::{hex, viridis, viridis_stops};
+use crate::layout::Layout;
+use crate::legend::Legend;
+use crate::legend::{tick_anchor, INK};
 
 /// Segments whose colours fall in the same of this many bins are drawn as one polyline.
 const COLOUR_BINS: f64 = 64.0;

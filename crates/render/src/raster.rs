@@ -10,7 +10,8 @@ use std::sync::atomic::{AtomicU64, Ordering};
 use lumen_mesh::Mesh;
 use rayon::prelude::*;
 
-use super::{Image, Layout};
+use crate::image::Image;
+use crate::layout::Layout;
 
 /// No surface at this pixel.
 pub const EMPTY: u64 = 0;

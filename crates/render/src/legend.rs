@@ -1,8 +1,9 @@
 //! The colour bar of the radius and the scale bar, placed in the band under the panels.
 
-use super::colormap::viridis;
-use super::font::{draw_text, text_height, text_width};
-use super::{Image, Layout};
+use crate::colormap::viridis;
+use crate::font::{draw_text, text_height, text_width};
+use crate::image::Image;
+use crate::layout::Layout;
 
 /// Ink for labels and bars.
 pub const INK: [u8; 3] = [34, 34, 34];

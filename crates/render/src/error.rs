@@ -40,7 +40,7 @@ pub enum RenderError {
         path: PathBuf,
     },
     /// The output's extension names no image format we write.
-    #[error("{}: unknown image format (known: .png, .svg)", path.display())]
+    #[error("{}: unknown image format (known: .png, .svg, .html)", path.display())]
     UnknownImageFormat {
         /// The output path.
         path: PathBuf,
@@ -51,8 +51,8 @@ pub enum RenderError {
     /// The requested image width is out of range.
     #[error(
         "--size {width}: give a width from {} to {} pixels",
-        super::layout::MIN_WIDTH,
-        super::layout::MAX_WIDTH
+        crate::layout::MIN_WIDTH,
+        crate::layout::MAX_WIDTH
     )]
     Width {
         /// The width asked for.
