@@ -1,6 +1,15 @@
 //! Bench fixtures: lumen-synth meshes written once to a cache directory and reused, so every
-//! bench (and `lumen bench`) reads the same files.
+//! bench (and `lumen bench`) reads the same files; and the harness `lumen bench` runs:
+//! [`stages`] (a mesh's stages and whole process), [`volume_run`] (a label volume, against
+//! kimimaro), [`baseline`] (this build against another, interleaved), with [`timing`].
 #![deny(missing_docs)]
+
+pub mod baseline;
+pub mod stages;
+pub mod timing;
+pub mod volume_run;
+
+pub use timing::{Error, Result};
 
 use std::path::{Path, PathBuf};
 

@@ -2,7 +2,7 @@
 
 use std::fmt;
 
-use crate::CenterlineError;
+use crate::error::CenterlineError;
 
 /// Which algorithm produced a centerline.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]

@@ -2,7 +2,8 @@
 
 use lumen_mesh::{Mesh, VertexId};
 
-use crate::{Centerline, Method, Sections};
+use crate::centerline::{Centerline, Method};
+use crate::sections::Sections;
 
 /// The centroid of each section, `c = (1/n) Σ p_i` coordinate by coordinate (the paper's
 /// equations 6 to 8), and the section's radius: the mean distance of its vertices to `c`.

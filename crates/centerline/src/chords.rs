@@ -4,8 +4,8 @@ use glam::DVec3;
 use lumen_mesh::{Mesh, Topology, VertexId};
 
 use crate::inscribed::nearest_vertex;
-use crate::planar::RawLine;
 use crate::plane_cut::{cut_polygon_edges, polygon_centroid, polygon_contains, radii_about, Plane};
+use crate::raw_line::RawLine;
 
 /// Fills each chord between consecutive points longer than `GAP` radii (the lesser of its
 /// ends') whose midpoint is nearer the wall than `CLEARANCE` radii: the cuts across it, every
@@ -118,8 +118,9 @@ mod tests {
     use lumen_synth::{centerline_error, irregular_helix, HelixParams};
 
     use super::*;
+    use crate::clustering::end_sections;
     use crate::planar::{refine, End};
-    use crate::{end_sections, sections};
+    use crate::sections::sections;
 
     #[test]
     fn a_chord_across_a_bend_is_filled_from_the_lumen() {

@@ -4,17 +4,19 @@ use glam::DVec3;
 use lumen_mesh::{Components, Csr, Mesh, Topology, VertexId};
 use rayon::prelude::*;
 
+use crate::centerline::{Centerline, Method};
+use crate::centroids::centroid_centerline;
 use crate::clustering::perimeter;
+use crate::clustering::{end_sections, EndSections};
+use crate::error::CenterlineError;
 use crate::far_ends::{far_ends_avoiding, hops};
 use crate::front_tree::{front_tree, FrontTree};
 use crate::holes;
 use crate::junction::{join, junction};
-use crate::planar::{finish, refine, ring, End, RawLine};
+use crate::planar::{finish, refine, ring, End};
+use crate::raw_line::RawLine;
 use crate::sections::sections_avoiding;
-use crate::{
-    centroid_centerline, end_sections, Centerline, CenterlineError, CenterlineTree, EndSections,
-    Junction, Method,
-};
+use crate::tree::{CenterlineTree, Junction};
 
 /// How to extract a centerline.
 #[derive(Clone, Debug, PartialEq)]

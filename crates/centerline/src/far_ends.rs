@@ -3,8 +3,9 @@
 
 use lumen_mesh::{Csr, Mesh, Topology, VertexId};
 
+use crate::clustering::EndSections;
 use crate::sections::sections_avoiding;
-use crate::{EndSections, Sections};
+use crate::sections::Sections;
 
 /// The two ends of a closed surface, or the far end of a blind-ended one, from breadth-first
 /// hop counts: the vertex farthest from the boundary loop (one loop), or the two ends of an

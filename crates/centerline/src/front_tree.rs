@@ -5,7 +5,7 @@ use rayon::prelude::*;
 
 use crate::cycles::{find, narrowest_cuts};
 use crate::planar::ring;
-use crate::Sections;
+use crate::sections::Sections;
 
 /// The sections of one branch of the front, in order from where it starts.
 #[derive(Clone, Debug, PartialEq)]
@@ -396,7 +396,8 @@ mod tests {
     use lumen_synth::{irregular_helix, y_bifurcation, HelixParams, YParams};
 
     use super::front_tree;
-    use crate::{end_sections, sections, EndSections};
+    use crate::clustering::{end_sections, EndSections};
+    use crate::sections::sections;
 
     /// The pieces of every level by a plain search per level: sets of vertices, per level.
     fn slow_pieces(topology: &Topology, levels: &[&[VertexId]]) -> Vec<BTreeSet<Vec<u32>>> {

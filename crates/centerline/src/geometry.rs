@@ -3,7 +3,7 @@
 
 use glam::DVec3;
 
-use crate::Centerline;
+use crate::centerline::Centerline;
 
 /// Bend (radians over the sampling step) below which a line counts as straight.
 const STRAIGHT: f64 = 0.01;
@@ -89,7 +89,7 @@ impl Centerline {
 
 #[cfg(test)]
 mod tests {
-    use crate::{Centerline, Method};
+    use crate::centerline::{Centerline, Method};
 
     #[test]
     fn a_helix_has_its_curvature_and_torsion() {

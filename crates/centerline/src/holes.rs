@@ -8,7 +8,7 @@ use std::collections::HashSet;
 use glam::DVec3;
 use lumen_mesh::{Csr, FaceId, HalfEdgeId, Mesh, Topology, VertexId};
 
-use crate::CenterlineError;
+use crate::error::CenterlineError;
 
 /// Loops of at most this many vertices are judged; larger ones are openings.
 pub(crate) const SMALL_LOOP: usize = 16;

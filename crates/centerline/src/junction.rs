@@ -5,7 +5,7 @@ use glam::{DMat3, DVec3};
 use lumen_mesh::{Mesh, Topology};
 
 use crate::inscribed::wall_distance;
-use crate::planar::RawLine;
+use crate::raw_line::RawLine;
 
 /// The junction of a parent and its children: where their axes meet, if that is near the
 /// split and well inside the parent (at least half its radius from the nearest wall vertex:

@@ -76,6 +76,7 @@ mod junction;
 mod pieces;
 mod planar;
 mod plane_cut;
+mod raw_line;
 mod sections;
 mod smooth;
 mod tree;

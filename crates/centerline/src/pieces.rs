@@ -4,8 +4,9 @@
 
 use glam::DVec3;
 
+use crate::centerline::Centerline;
 use crate::cycles::find;
-use crate::{Centerline, CenterlineTree};
+use crate::tree::CenterlineTree;
 
 /// A point runs inside a tube already kept when it lies within this fraction of its own
 /// section radius of that tube's centerline: two distinct tubes side by side are at least the
@@ -171,7 +172,7 @@ fn slice(line: &Centerline, first: usize, end: usize) -> Centerline {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::Method;
+    use crate::centerline::Method;
 
     /// A straight line of `n` points from `a` to `b`, radius `r`.
     fn line(a: [f64; 3], b: [f64; 3], n: usize, r: f64) -> Centerline {

@@ -4,15 +4,18 @@ use glam::DVec3;
 use lumen_mesh::{Mesh, Topology, VertexId};
 use rayon::prelude::*;
 
+use crate::centerline::{Centerline, Method};
 use crate::chords::fill_chords;
+use crate::clustering::EndSections;
 use crate::inscribed::wall_distance;
 use crate::plane_cut::{
     cut_polygon_edges, polygon_centroid, polygon_contains, polygon_pole, polygon_section,
     radii_about, Plane,
 };
+use crate::raw_line::RawLine;
+use crate::sections::Sections;
 use crate::smooth::smooth;
 use crate::wall::wall_section;
-use crate::{Centerline, EndSections, Method, Sections};
 
 /// How many times the cuts are re-aimed along the tangent of the previous pass.
 const PASSES: usize = 3;
@@ -69,19 +72,6 @@ impl<'a> End<'a> {
             }
         }
     }
-}
-
-/// Refined points before the final smoothing, ends included: with the mean section radius of
-/// each and the vertices its wall distance search starts from.
-#[derive(Clone, Debug, Default)]
-pub(crate) struct RawLine {
-    pub points: Vec<DVec3>,
-    pub radii: Vec<f64>,
-    pub areas: Vec<f64>,
-    pub walls: Vec<Vec<VertexId>>,
-    /// The (centroid, pole) of each cut whose centroid lies outside its section: `finish`
-    /// puts the pole in its place. (The junctions' axes are fitted to the centroids.)
-    pub crescents: Vec<(DVec3, DVec3)>,
 }
 
 /// The planar cuts along `sections` (whose first and last are `start` and `end`) on the

@@ -2,7 +2,7 @@
 
 use lumen_mesh::{Csr, Mesh, Topology, VertexId};
 
-use crate::EndSections;
+use crate::clustering::EndSections;
 
 /// The sections in order from inlet to outlet: each a set of vertices.
 ///

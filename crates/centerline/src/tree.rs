@@ -1,6 +1,6 @@
 //! The result for a branching surface: centerlines joined at junctions.
 
-use crate::Centerline;
+use crate::centerline::Centerline;
 
 /// Centerlines joined into a tree, or several trees (a forest: one per piece of a mesh).
 ///
@@ -142,7 +142,7 @@ impl CenterlineTree {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::Method;
+    use crate::centerline::Method;
 
     fn line(points: &[[f64; 3]]) -> Centerline {
         Centerline::new(points.to_vec(), vec![1.0; points.len()], Method::Planar)

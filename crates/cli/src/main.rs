@@ -53,7 +53,10 @@ fn main() -> ExitCode {
     }
     let cli = Cli::parse();
     let result = match cli.command {
-        Command::Extract(args) => cmd::extract::run(args),
+        Command::Extract(args) => match args.out_dir() {
+            Some(dir) => cmd::batch::run(&args, dir),
+            None => cmd::extract::run(args),
+        },
         Command::Surface(args) => cmd::surface::run(args),
         Command::Info(args) => cmd::info::run(args),
         Command::Check(args) => match cmd::check::run(args) {

@@ -39,6 +39,7 @@
 #![deny(missing_docs)]
 
 mod atomic;
+mod buffers;
 mod error;
 mod frame;
 mod mmap;

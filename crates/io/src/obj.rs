@@ -2,7 +2,7 @@
 
 use lumen_mesh::Mesh;
 
-use crate::read::finish_mesh;
+use crate::buffers::finish_mesh;
 use crate::text::{parse_f32, parse_i64, show};
 use crate::IoError;
 

@@ -2,7 +2,7 @@
 
 use std::path::Path;
 
-use lumen_mesh::{Mesh, MeshError};
+use lumen_mesh::Mesh;
 
 use crate::error::GZIP_RATIO;
 use crate::{mmap::FileBytes, IoError};
@@ -106,24 +106,6 @@ pub fn read_mesh_bytes(bytes: &[u8], format: Format) -> Result<Mesh, IoError> {
         Format::Vtk => crate::vtk::read_vtk_mesh(bytes),
         Format::Vtp => crate::vtk::read_vtp_mesh(bytes),
     }
-}
-
-/// What a reader decodes: positions and triangles, not yet checked as a mesh.
-pub(crate) type Buffers = (Vec<[f32; 3]>, Vec<[u32; 3]>);
-
-/// Builds the mesh, reporting a non-finite coordinate as the reader's error for that vertex.
-/// Readers check indices as they decode, where they can still name the face in the file's
-/// own numbering; `Mesh::new` checks both again in one pass each.
-pub(crate) fn finish_mesh(
-    positions: Vec<[f32; 3]>,
-    triangles: Vec<[u32; 3]>,
-) -> Result<Mesh, IoError> {
-    Mesh::new(positions, triangles).map_err(|e| match e {
-        MeshError::NonFiniteVertex { vertex, value } => {
-            IoError::NonFinite { element: "vertex", index: u64::from(vertex), value }
-        }
-        e => IoError::Mesh(e),
-    })
 }
 
 #[cfg(test)]

@@ -2,7 +2,7 @@
 
 use lumen_mesh::Mesh;
 
-use crate::read::Buffers;
+use crate::buffers::Buffers;
 use crate::text::{parse_f32, show, Tokens};
 use crate::weld::{weld_corners, Welder};
 use crate::IoError;

@@ -49,13 +49,13 @@ pub enum RenderError {
     #[error(transparent)]
     Io(#[from] lumen_io::IoError),
     /// The requested image width is out of range.
-    #[error(
-        "--size {width}: give a width from {} to {} pixels",
-        crate::layout::MIN_WIDTH,
-        crate::layout::MAX_WIDTH
-    )]
+    #[error("--size {width}: give a width from {min} to {max} pixels")]
     Width {
         /// The width asked for.
         width: usize,
+        /// The smallest width drawn.
+        min: usize,
+        /// The largest width drawn.
+        max: usize,
     },
 }

@@ -58,7 +58,7 @@ impl Layout {
     /// Lays out a figure `width` pixels wide showing the box `lo`..`hi`.
     pub fn new(width: usize, lo: [f64; 3], hi: [f64; 3]) -> Result<Self, RenderError> {
         if !(MIN_WIDTH..=MAX_WIDTH).contains(&width) {
-            return Err(RenderError::Width { width });
+            return Err(RenderError::Width { width, min: MIN_WIDTH, max: MAX_WIDTH });
         }
         let w = width as f64;
         let text_scale = ((w / 900.0).round() as usize).max(1);

@@ -14,6 +14,7 @@ use crate::exit::BadInput;
 
 /// Extracts every input into `dir`; an error only for bad arguments or if any input failed.
 pub fn run(args: &Args, dir: &Path) -> Result<()> {
+    args.options().validate()?;
     let format = args.format.trim_start_matches('.').to_ascii_lowercase();
     if CenterlineFormat::from_path(Path::new(&format!("x.{format}"))).is_none() {
         return Err(BadInput(format!(

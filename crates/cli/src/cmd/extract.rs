@@ -130,33 +130,38 @@ pub fn parse_method(s: &str) -> Result<Method, String> {
     }
 }
 
+/// One input to its centerline (a batch, with --out-dir, is `batch::run`).
 pub fn run(args: Args) -> Result<()> {
     args.options().validate()?;
-    let Some(dir) = &args.out_dir else {
-        let [mesh] = &args.meshes[..] else {
-            return Err(BadInput(
-                "several inputs are a batch: give --out-dir DIR for their centerlines".into(),
-            )
-            .into());
-        };
-        if mesh.is_dir() {
-            return Err(BadInput(format!(
-                "{} is a directory: give --out-dir DIR for its centerlines",
-                mesh.display()
-            ))
-            .into());
-        }
-        let output = args.output.clone().unwrap_or_else(|| default_output(mesh, "csv"));
-        let report = extract_file(&args, mesh, &output)?;
-        if !args.quiet {
-            for note in &report.notes {
-                eprintln!("{note}");
-            }
-            println!("{}", report.line(mesh, &output, args.method));
-        }
-        return Ok(());
+    let [mesh] = &args.meshes[..] else {
+        return Err(BadInput(
+            "several inputs are a batch: give --out-dir DIR for their centerlines".into(),
+        )
+        .into());
     };
-    crate::cmd::batch::run(&args, dir)
+    if mesh.is_dir() {
+        return Err(BadInput(format!(
+            "{} is a directory: give --out-dir DIR for its centerlines",
+            mesh.display()
+        ))
+        .into());
+    }
+    let output = args.output.clone().unwrap_or_else(|| default_output(mesh, "csv"));
+    let report = extract_file(&args, mesh, &output)?;
+    if !args.quiet {
+        for note in &report.notes {
+            eprintln!("{note}");
+        }
+        println!("{}", report.line(mesh, &output, args.method));
+    }
+    Ok(())
+}
+
+impl Args {
+    /// The batch's output directory, if this is a batch.
+    pub fn out_dir(&self) -> Option<&Path> {
+        self.out_dir.as_deref()
+    }
 }
 
 /// What one extraction produced, for the summary line or the batch table.
@@ -208,7 +213,7 @@ impl Report {
 
 impl Args {
     /// The library's options.
-    fn options(&self) -> ExtractOptions {
+    pub fn options(&self) -> ExtractOptions {
         ExtractOptions {
             method: self.method,
             reverse: self.reverse,

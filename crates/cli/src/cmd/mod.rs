@@ -2,8 +2,6 @@
 
 pub mod batch;
 pub mod bench;
-mod bench_baseline;
-mod bench_volume;
 pub mod check;
 pub mod extract;
 pub mod info;

@@ -72,9 +72,9 @@ pub fn run(args: Args) -> Result<()> {
         Some(e) if e.eq_ignore_ascii_case("html") || e.eq_ignore_ascii_case("htm") => Format::Html,
         _ => return Err(bad(RenderError::UnknownImageFormat { path: args.output.clone() })),
     };
-    let widths = lumen_render::layout::MIN_WIDTH..=lumen_render::layout::MAX_WIDTH;
-    if !matches!(format, Format::Html) && !widths.contains(&args.size) {
-        return Err(bad(RenderError::Width { width: args.size }));
+    let (min, max) = (lumen_render::layout::MIN_WIDTH, lumen_render::layout::MAX_WIDTH);
+    if !matches!(format, Format::Html) && !(min..=max).contains(&args.size) {
+        return Err(bad(RenderError::Width { width: args.size, min, max }));
     }
     refuse_overwriting_input(&args.mesh, &args.output)?;
     if let Some(cl) = &args.centerline {

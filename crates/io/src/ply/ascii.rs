@@ -2,7 +2,7 @@
 
 use super::binary::capped;
 use super::header::{Element, Header, Kind};
-use crate::read::Buffers;
+use crate::buffers::Buffers;
 use crate::text::{parse_f32, parse_i64, Tokens};
 use crate::IoError;
 

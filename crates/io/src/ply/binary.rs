@@ -3,7 +3,7 @@
 
 use super::fast;
 use super::header::{Element, Encoding, Header, Kind, Scalar};
-use crate::read::Buffers;
+use crate::buffers::Buffers;
 use crate::IoError;
 
 /// Decodes the data after a binary header into positions and triangles.

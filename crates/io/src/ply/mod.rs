@@ -12,7 +12,7 @@ mod header;
 
 use lumen_mesh::Mesh;
 
-use crate::read::finish_mesh;
+use crate::buffers::finish_mesh;
 use crate::IoError;
 
 use header::Encoding;

@@ -3,7 +3,7 @@
 
 use lumen_mesh::{Csr, Mesh};
 
-use crate::read::finish_mesh;
+use crate::buffers::finish_mesh;
 use crate::IoError;
 
 /// The contents of a VTK polygonal dataset (or of an unstructured grid of 0-, 1- and 2-D

@@ -1,4 +1,4 @@
-//! `lumen bench --volume`: a CT-sized label volume holding a colon, from `.nii.gz` and `.nii`
+//! The volume benchmark (`lumen bench --volume`): a CT-sized label volume holding a colon, from `.nii.gz` and `.nii`
 //! to a centerline: where the time goes, the whole process, peak memory, and kimimaro on the
 //! same mask side by side.
 
@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::{Duration, Instant};
 
-use anyhow::{bail, Context, Result};
+use crate::timing::{fail, Context, Result};
 use lumen_centerline::{extract_tree_with_topology, CenterlineTree, Options};
 use lumen_mesh::Topology;
 use lumen_synth::ct_colon;
@@ -14,7 +14,7 @@ use lumen_volume::{
     read_volume, surface, write_volume, Frame, ReadOptions, Selection, Volume, VoxelData,
 };
 
-use super::bench::{median, ms, peak_rss_kb};
+use crate::timing::{median, ms, peak_rss_kb};
 
 /// The colon fills about 1.5% of the benchmark volume's voxels.
 const FILL: f64 = 0.015;
@@ -33,7 +33,7 @@ pub fn run(
     for input in [&gz, &raw] {
         let status = Command::new(&exe).args(["bench", "--measure-volume"]).arg(input).status()?;
         if !status.success() {
-            bail!("the measuring process failed ({status})");
+            return Err(fail(format!("the measuring process failed ({status})")));
         }
     }
     println!();
@@ -54,7 +54,7 @@ pub fn run(
                 .arg(&out)
                 .status()?;
             if !status.success() {
-                bail!("lumen extract {} failed ({status})", input.display());
+                return Err(fail(format!("lumen extract {} failed ({status})", input.display())));
             }
             times[k].push(start.elapsed());
         }
@@ -62,7 +62,10 @@ pub fn run(
             let start = Instant::now();
             let output = Command::new(python).arg(&script).arg(&gz).arg("1").output()?;
             if !output.status.success() {
-                bail!("kimimaro failed: {}", String::from_utf8_lossy(&output.stderr));
+                return Err(fail(format!(
+                    "kimimaro failed: {}",
+                    String::from_utf8_lossy(&output.stderr)
+                )));
             }
             kimi.push(start.elapsed());
             let line: serde_json::Value = serde_json::from_slice(&output.stdout)
