@@ -20,7 +20,7 @@ use crate::wall::wall_section;
 /// How many times the cuts are re-aimed along the tangent of the previous pass.
 const PASSES: usize = 3;
 /// Half-widths, in local radii, of the smoothing of the points the tangents are taken from
-/// and of the output points (chosen on the lumen-synth helices and colon; see the README).
+/// and of the output points (chosen on the lumen-synth helices and colon; see docs/method.md).
 const TANGENT_SMOOTHING: f64 = 1.0;
 const POINT_SMOOTHING: f64 = 2.0;
 

@@ -311,6 +311,19 @@ fn validate_plot_draws_both_methods() {
 
     let out = lumen(&["validate", "--max-triangles", "5000", "--plot", "sweep.png"]);
     assert_eq!(out.status.code(), Some(2));
+
+    // The same tables as Markdown: a header, a rule and one row per mesh and method.
+    let out = lumen(&["validate", "--max-triangles", "5000", "--markdown", "-q"]);
+    ok(&out);
+    let text = String::from_utf8_lossy(&out.stdout);
+    let tables: Vec<&str> = text.split("### ").skip(1).collect();
+    assert_eq!(tables.len(), 3, "{text}");
+    for table in tables {
+        let rows: Vec<&str> = table.lines().filter(|l| l.starts_with('|')).collect();
+        assert!(rows[0].starts_with("| mesh | method |") && rows[1].starts_with("|---|"));
+        assert!(rows[2..].iter().all(|r| r.matches('|').count() == 13), "{table}");
+        assert!(rows.len() > 2);
+    }
 }
 
 #[test]

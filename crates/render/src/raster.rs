@@ -103,7 +103,7 @@ fn ordered(depth: f32) -> u32 {
     }
 }
 
-/// The inverse of [`ordered`], for a packed key.
+/// The inverse of `ordered`, for a packed key.
 #[inline]
 pub fn depth_of(key: u64) -> f32 {
     let bits = (key >> 32) as u32;

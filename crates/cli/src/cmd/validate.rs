@@ -17,7 +17,7 @@ use lumen_render::{sweep_svg, Series};
 /// Arguments of `lumen validate`.
 #[derive(clap::Args)]
 #[command(after_help = "Examples:\n  lumen validate\n  lumen validate --max-triangles 200000\n  \
-                        lumen validate --plot sweep.svg")]
+                        lumen validate --plot sweep.svg\n  lumen validate --markdown > tables.md")]
 pub struct Args {
     /// Largest mesh in the density sweep.
     #[arg(long, default_value_t = 1_000_000)]
@@ -26,6 +26,9 @@ pub struct Args {
     /// r against triangles, log-log, one series per method (irregular helix).
     #[arg(long, value_name = "SVG")]
     plot: Option<PathBuf>,
+    /// Print the tables as Markdown (for docs/accuracy.md).
+    #[arg(long)]
+    markdown: bool,
     /// No progress spinner.
     #[arg(short, long)]
     quiet: bool,
@@ -77,8 +80,8 @@ pub fn run(args: Args) -> Result<()> {
         let progress = Progress::start(format!("{title}: meshing and extracting"), args.quiet);
         let rows = rows(set)?;
         drop(progress);
-        println!("{title}");
-        print_rows(&rows);
+        println!("{}{title}", if args.markdown { "### " } else { "" });
+        print_rows(&rows, args.markdown);
         println!();
         if let (Some(path), SWEEP) = (&args.plot, title) {
             let svg = sweep_svg(
@@ -136,43 +139,63 @@ fn rows(set: &[HelixParams]) -> Result<Vec<Row>> {
         .collect()
 }
 
-fn print_rows(rows: &[Row]) {
-    println!(
-        "{:<10} {:<6} {:>6} {:>6} {:>9} {:>20} {:>20} {:>8} {:>8} {:>8} {:>9} {:>9}",
-        "mesh",
-        "method",
-        "a",
-        "b",
-        "triangles",
-        "a_hat",
-        "b_hat",
-        "mean_%r",
-        "p95_%r",
-        "max_%r",
-        "coremax%r",
-        "coverage"
-    );
+const COLUMNS: [&str; 12] = [
+    "mesh",
+    "method",
+    "a",
+    "b",
+    "triangles",
+    "a_hat",
+    "b_hat",
+    "mean_%r",
+    "p95_%r",
+    "max_%r",
+    "coremax%r",
+    "coverage",
+];
+
+/// The table, aligned as text or as Markdown.
+fn print_rows(rows: &[Row], markdown: bool) {
+    let line = |cells: &[String]| {
+        if markdown {
+            println!("| {} |", cells.join(" | "));
+        } else {
+            let widths = [-10, -6, 6, 6, 9, 20, 20, 8, 8, 8, 9, 9];
+            let padded: Vec<String> = cells
+                .iter()
+                .zip(widths)
+                .map(|(c, w): (&String, i32)| match w < 0 {
+                    true => format!("{c:<0$}", (-w) as usize),
+                    false => format!("{c:>0$}", w as usize),
+                })
+                .collect();
+            println!("{}", padded.join(" "));
+        }
+    };
+    line(&COLUMNS.map(String::from));
+    if markdown {
+        println!("|{}", "---|".repeat(COLUMNS.len()));
+    }
     for row in rows {
         for centerline in &row.centerlines {
             let points = &centerline.points;
             let errors = centerline_error(points, &row.tube.truth, 2.0 * row.params.radius);
             let circle = circle_fit_xy(points);
             let pitch = pitch_fit(points, circle.center);
-            println!(
-                "{:<10} {:<6} {:>6.2} {:>6.2} {:>9} {:>20} {:>20} {:>8.3} {:>8.3} {:>8.3} {:>9.3} {:>8.2}%",
-                row.kind,
-                centerline.method.name(),
-                row.params.a,
-                row.params.b,
-                row.triangles,
+            line(&[
+                row.kind.to_string(),
+                centerline.method.name().to_string(),
+                format!("{:.2}", row.params.a),
+                format!("{:.2}", row.params.b),
+                row.triangles.to_string(),
                 format!("{:.4} ± {:.4}", circle.radius, circle.radius_ci95),
                 format!("{:.4} ± {:.4}", pitch.b, pitch.b_ci95),
-                100.0 * errors.all.mean,
-                100.0 * errors.all.p95,
-                100.0 * errors.all.max,
-                100.0 * errors.core.max,
-                100.0 * errors.coverage,
-            );
+                format!("{:.3}", 100.0 * errors.all.mean),
+                format!("{:.3}", 100.0 * errors.all.p95),
+                format!("{:.3}", 100.0 * errors.all.max),
+                format!("{:.3}", 100.0 * errors.core.max),
+                format!("{:.2}%", 100.0 * errors.coverage),
+            ]);
         }
     }
 }
