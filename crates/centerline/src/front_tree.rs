@@ -66,152 +66,223 @@ pub(crate) fn front_tree(
     outlets: &[&[VertexId]],
     blocked: &[bool],
 ) -> FrontTree {
-    let n = mesh.vertex_count();
     let held: usize = outlets.iter().map(|o| o.len()).sum();
     let levels = if held > 0 { sections.len() - 1 } else { sections.len() };
     let csr = sections.as_csr();
-    let offsets = &csr.offsets()[..=levels];
-    let queue = &csr.values()[..offsets[levels] as usize];
-    // Everything below is indexed by position in the front's queue, where each level is a
-    // contiguous run: the union-find of a level touches only its own run (it stays in cache),
-    // and one lookup tells whether a neighbour is in the level or the one before.
-    let mut pos = vec![NONE; n];
-    for (i, &v) in queue.iter().enumerate() {
-        pos[v.idx()] = i as u32;
-    }
-    let mut dsu: Vec<u32> = vec![0; queue.len()];
-    // The lowest and highest positions each vertex touches in the level before.
-    let mut up = vec![(NONE, 0u32); queue.len()];
-    // Levels are independent: their runs of `dsu` and `up` are split apart and done in
-    // parallel, each edge within a level once (from its later end).
-    let mut runs = Vec::with_capacity(levels);
-    let (mut dsu_rest, mut up_rest) = (&mut dsu[..], &mut up[..]);
-    for k in 0..levels {
-        let len = (offsets[k + 1] - offsets[k]) as usize;
-        let (d, dr) = std::mem::take(&mut dsu_rest).split_at_mut(len);
-        let (u, ur) = std::mem::take(&mut up_rest).split_at_mut(len);
-        (dsu_rest, up_rest) = (dr, ur);
-        runs.push((k, d, u));
-    }
-    runs.into_par_iter().with_min_len(16).for_each(|(k, dsu, up)| {
-        let (a, b) = (offsets[k], offsets[k + 1]);
-        let before = offsets[k.saturating_sub(1)];
-        dsu.iter_mut().zip(0..).for_each(|(x, i)| *x = i);
-        for i in a..b {
-            let local = i - a;
-            // Earlier vertices link only below themselves, so `i` starts as a root; `root`
-            // follows its tree's root as it is joined to others.
-            let mut root = local;
-            // The level before is counted without a branch: whether a neighbour is in it is
-            // a coin toss.
-            let (mut lo, mut hi) = (NONE, 0);
-            topology.for_each_neighbour(queue[i as usize], |w| {
-                let j = pos[w.idx()];
-                let earlier = j.wrapping_sub(before) < a - before;
-                lo = lo.min(if earlier { j } else { NONE });
-                hi = hi.max(if earlier { j } else { 0 });
-                if j.wrapping_sub(a) < i - a {
-                    let other = find(dsu, j - a);
-                    dsu[root.max(other) as usize] = root.min(other);
-                    root = root.min(other);
-                }
-            });
-            up[local as usize] = (lo, if lo == NONE { 0 } else { hi });
-        }
-        // Roots as global positions, for the pass below.
-        for x in dsu.iter_mut() {
-            *x += a;
-        }
-    });
-    // One node per union-find root; a root is its run's lowest position, so it is met first.
-    let mut node_at = vec![NONE; queue.len()];
-    let mut node_level: Vec<u32> = Vec::new();
-    let mut node_start: Vec<u32> = Vec::new();
-    let mut members: Vec<VertexId> = vec![VertexId::NONE; queue.len()];
-    for k in 0..levels {
-        let (a, b) = (offsets[k], offsets[k + 1]);
-        let first = node_level.len() as u32;
-        for i in a..b {
-            let root = find(&mut dsu, i);
-            if root == i {
-                node_at[i as usize] = node_level.len() as u32;
-                node_level.push(k as u32);
-            } else {
-                node_at[i as usize] = node_at[root as usize];
-            }
-        }
-        // Counting sort of the level's vertices by node; a level in one piece (the common
-        // case) is already sorted.
-        let count = (node_level.len() as u32 - first) as usize;
-        if count == 1 {
-            node_start.push(a);
-            members[a as usize..b as usize].copy_from_slice(&queue[a as usize..b as usize]);
-            continue;
-        }
-        let mut starts = vec![0u32; count + 1];
-        for i in a..b {
-            starts[(node_at[i as usize] - first) as usize + 1] += 1;
-        }
-        for c in 0..count {
-            starts[c + 1] += starts[c];
-        }
-        node_start.extend(starts[..count].iter().map(|s| a + s));
-        for i in a..b {
-            let slot = &mut starts[(node_at[i as usize] - first) as usize];
-            members[(a + *slot) as usize] = queue[i as usize];
-            *slot += 1;
-        }
-    }
-    let nodes = node_level.len();
-    node_start.push(queue.len() as u32);
-    let pieces = Csr::from_parts(node_start, members);
-    let node_of = |v: VertexId| {
-        let i = pos[v.idx()];
-        (i != NONE).then(|| node_at[i as usize])
+    let front = Front {
+        offsets: &csr.offsets()[..=levels],
+        queue: &csr.values()[..csr.offsets()[levels] as usize],
     };
-
-    // Parents: the lowest-numbered piece of the level before that a piece touches; a second
-    // one is the front meeting itself.
-    let mut parent = vec![NONE; nodes];
-    let mut second_parent = vec![NONE; nodes];
-    for (i, &(lo, hi)) in up.iter().enumerate() {
-        if lo == NONE {
-            continue;
-        }
-        let d = node_at[i] as usize;
-        for p in [node_at[lo as usize], node_at[hi as usize]] {
-            if parent[d] == NONE || p < parent[d] {
-                if parent[d] != NONE {
-                    second_parent[d] = parent[d];
-                }
-                parent[d] = p;
-            } else if p != parent[d] {
-                second_parent[d] = p;
-            }
-        }
-    }
-
+    let (pos, mut dsu, up) = front.join_levels(topology, mesh.vertex_count());
+    let graph = front.pieces(&mut dsu, pos);
+    let (parent, second_parent) = graph.parents(&up);
+    let nodes = graph.len();
     let cuts = if second_parent.iter().all(|&s| s == NONE) {
         Vec::new()
     } else {
         let width: Vec<f64> =
-            (0..nodes).into_par_iter().map(|d| ring(mesh, pieces.group(d)).1).collect();
+            (0..nodes).into_par_iter().map(|d| ring(mesh, graph.pieces.group(d)).1).collect();
         let cut = narrowest_cuts(&parent, &second_parent, &width);
-        cut.into_iter().map(|d| pieces.group(d as usize).to_vec()).collect()
+        cut.into_iter().map(|d| graph.pieces.group(d as usize).to_vec()).collect()
     };
+    let (outlet_of, unreached_outlets) = graph.outlets(topology, outlets, &|_| true);
+    let keep = graph.kept(mesh, topology, &parent, &outlet_of, blocked);
+    // A pruned notch may have been the last piece at its outlet: the last kept one ends it.
+    let (outlet_of, _) = graph.outlets(topology, outlets, &|d| keep[d as usize]);
+    let meetings = (0..nodes)
+        .filter(|&d| keep[d] && second_parent[d] != NONE && keep[second_parent[d] as usize])
+        .count();
+    let (chains, parents, ends) = branches(&parent, &keep, &outlet_of);
+    FrontTree { pieces: graph.pieces, chains, parents, ends, meetings, cuts, unreached_outlets }
+}
 
-    // The outlet each loop ends: the last piece touching it (of those `allowed`).
-    let designate = |allowed: &dyn Fn(u32) -> bool| {
-        let mut outlet_of = vec![NONE; nodes];
+/// The front's levels as runs of its queue: level `k` is `queue[offsets[k]..offsets[k + 1]]`.
+struct Front<'a> {
+    offsets: &'a [u32],
+    queue: &'a [VertexId],
+}
+
+/// The union-find roots of every queue position, and for each the lowest and highest
+/// positions it touches in the level before (`NONE`, 0 for none).
+type Joined = (Vec<u32>, Vec<u32>, Vec<(u32, u32)>);
+
+impl Front<'_> {
+    fn levels(&self) -> usize {
+        self.offsets.len() - 1
+    }
+
+    /// Joins each level's vertices into pieces by the edges within the level, and finds what
+    /// each touches in the level before; returns each vertex's queue position too.
+    fn join_levels(&self, topology: &Topology, vertices: usize) -> Joined {
+        let (offsets, queue, levels) = (self.offsets, self.queue, self.levels());
+        // Everything below is indexed by position in the front's queue, where each level is a
+        // contiguous run: the union-find of a level touches only its own run (it stays in
+        // cache), and one lookup tells whether a neighbour is in the level or the one before.
+        let mut pos = vec![NONE; vertices];
+        for (i, &v) in queue.iter().enumerate() {
+            pos[v.idx()] = i as u32;
+        }
+        let mut dsu: Vec<u32> = vec![0; queue.len()];
+        // The lowest and highest positions each vertex touches in the level before.
+        let mut up = vec![(NONE, 0u32); queue.len()];
+        // Levels are independent: their runs of `dsu` and `up` are split apart and done in
+        // parallel, each edge within a level once (from its later end).
+        let mut runs = Vec::with_capacity(levels);
+        let (mut dsu_rest, mut up_rest) = (&mut dsu[..], &mut up[..]);
+        for k in 0..levels {
+            let len = (offsets[k + 1] - offsets[k]) as usize;
+            let (d, dr) = std::mem::take(&mut dsu_rest).split_at_mut(len);
+            let (u, ur) = std::mem::take(&mut up_rest).split_at_mut(len);
+            (dsu_rest, up_rest) = (dr, ur);
+            runs.push((k, d, u));
+        }
+        let pos_ref = &pos;
+        runs.into_par_iter().with_min_len(16).for_each(|(k, dsu, up)| {
+            let (a, b) = (offsets[k], offsets[k + 1]);
+            let before = offsets[k.saturating_sub(1)];
+            dsu.iter_mut().zip(0..).for_each(|(x, i)| *x = i);
+            for i in a..b {
+                let local = i - a;
+                // Earlier vertices link only below themselves, so `i` starts as a root;
+                // `root` follows its tree's root as it is joined to others.
+                let mut root = local;
+                // The level before is counted without a branch: whether a neighbour is in it
+                // is a coin toss.
+                let (mut lo, mut hi) = (NONE, 0);
+                topology.for_each_neighbour(queue[i as usize], |w| {
+                    let j = pos_ref[w.idx()];
+                    let earlier = j.wrapping_sub(before) < a - before;
+                    lo = lo.min(if earlier { j } else { NONE });
+                    hi = hi.max(if earlier { j } else { 0 });
+                    if j.wrapping_sub(a) < i - a {
+                        let other = find(dsu, j - a);
+                        dsu[root.max(other) as usize] = root.min(other);
+                        root = root.min(other);
+                    }
+                });
+                up[local as usize] = (lo, if lo == NONE { 0 } else { hi });
+            }
+            // Roots as global positions, for the pass below.
+            for x in dsu.iter_mut() {
+                *x += a;
+            }
+        });
+        (pos, dsu, up)
+    }
+
+    /// One node per union-find root, numbered level by level (a root is its run's lowest
+    /// position, so it is met first), with its vertices.
+    fn pieces(&self, dsu: &mut [u32], pos: Vec<u32>) -> Pieces {
+        let (offsets, queue) = (self.offsets, self.queue);
+        let mut node_at = vec![NONE; queue.len()];
+        let mut node_level: Vec<u32> = Vec::new();
+        let mut node_start: Vec<u32> = Vec::new();
+        let mut members: Vec<VertexId> = vec![VertexId::NONE; queue.len()];
+        for k in 0..self.levels() {
+            let (a, b) = (offsets[k], offsets[k + 1]);
+            let first = node_level.len() as u32;
+            for i in a..b {
+                let root = find(dsu, i);
+                if root == i {
+                    node_at[i as usize] = node_level.len() as u32;
+                    node_level.push(k as u32);
+                } else {
+                    node_at[i as usize] = node_at[root as usize];
+                }
+            }
+            // Counting sort of the level's vertices by node; a level in one piece (the common
+            // case) is already sorted.
+            let count = (node_level.len() as u32 - first) as usize;
+            if count == 1 {
+                node_start.push(a);
+                members[a as usize..b as usize].copy_from_slice(&queue[a as usize..b as usize]);
+                continue;
+            }
+            let mut starts = vec![0u32; count + 1];
+            for i in a..b {
+                starts[(node_at[i as usize] - first) as usize + 1] += 1;
+            }
+            for c in 0..count {
+                starts[c + 1] += starts[c];
+            }
+            node_start.extend(starts[..count].iter().map(|s| a + s));
+            for i in a..b {
+                let slot = &mut starts[(node_at[i as usize] - first) as usize];
+                members[(a + *slot) as usize] = queue[i as usize];
+                *slot += 1;
+            }
+        }
+        node_start.push(queue.len() as u32);
+        Pieces { pieces: Csr::from_parts(node_start, members), node_at, node_level, pos }
+    }
+}
+
+/// The pieces of every level: the nodes of the level sets' graph.
+struct Pieces {
+    /// Each node's vertices.
+    pieces: Csr<VertexId>,
+    /// The node of each queue position.
+    node_at: Vec<u32>,
+    /// The level of each node.
+    node_level: Vec<u32>,
+    /// The queue position of each vertex (`NONE` outside the front).
+    pos: Vec<u32>,
+}
+
+impl Pieces {
+    fn len(&self) -> usize {
+        self.node_level.len()
+    }
+
+    fn node_of(&self, v: VertexId) -> Option<u32> {
+        let i = self.pos[v.idx()];
+        (i != NONE).then(|| self.node_at[i as usize])
+    }
+
+    /// Each node's parent: the lowest-numbered piece of the level before that it touches; a
+    /// second one is the front meeting itself.
+    fn parents(&self, up: &[(u32, u32)]) -> (Vec<u32>, Vec<u32>) {
+        let nodes = self.len();
+        let mut parent = vec![NONE; nodes];
+        let mut second_parent = vec![NONE; nodes];
+        for (i, &(lo, hi)) in up.iter().enumerate() {
+            if lo == NONE {
+                continue;
+            }
+            let d = self.node_at[i] as usize;
+            for p in [self.node_at[lo as usize], self.node_at[hi as usize]] {
+                if parent[d] == NONE || p < parent[d] {
+                    if parent[d] != NONE {
+                        second_parent[d] = parent[d];
+                    }
+                    parent[d] = p;
+                } else if p != parent[d] {
+                    second_parent[d] = p;
+                }
+            }
+        }
+        (parent, second_parent)
+    }
+
+    /// The outlet each node ends (`NONE`: none): for each loop, the last piece touching it
+    /// of those `allowed`; and how many loops no piece touches.
+    fn outlets(
+        &self,
+        topology: &Topology,
+        outlets: &[&[VertexId]],
+        allowed: &dyn Fn(u32) -> bool,
+    ) -> (Vec<u32>, usize) {
+        let mut outlet_of = vec![NONE; self.len()];
         let mut unreached = 0;
         for (j, lp) in outlets.iter().enumerate() {
             let mut last = NONE;
             for &u in lp.iter() {
                 topology.for_each_neighbour(u, |w| {
-                    let d = node_of(w).unwrap_or(NONE);
+                    let d = self.node_of(w).unwrap_or(NONE);
                     if d != NONE
                         && allowed(d)
-                        && (last == NONE || node_level[d as usize] > node_level[last as usize])
+                        && (last == NONE
+                            || self.node_level[d as usize] > self.node_level[last as usize])
                     {
                         last = d;
                     }
@@ -223,76 +294,95 @@ pub(crate) fn front_tree(
             }
         }
         (outlet_of, unreached)
-    };
-    let (outlet_of, unreached_outlets) = designate(&|_| true);
+    }
 
-    // Subtree height and whether it reaches an outlet, children before parents.
-    let mut height = vec![0u32; nodes];
-    let mut reaches = vec![false; nodes];
-    // Whether it runs into a cut handle (a piece beside a `blocked` vertex): only the cut's
-    // neighbours are looked at.
-    let mut at_cut = vec![false; nodes];
-    for v in (0..blocked.len() as u32).map(VertexId).filter(|v| blocked[v.idx()]) {
-        topology.for_each_neighbour(v, |w| {
-            if let Some(d) = node_of(w) {
-                at_cut[d as usize] = true;
+    /// Which nodes stay: the root level's, and each child of a kept node that is its only
+    /// child, reaches an outlet over `MIN_OUTLET_LEVELS`, or lasts `MIN_LEVELS` levels and
+    /// the tube's radius (`CUT_STUB_RADII` radii where it runs into a cut handle).
+    fn kept(
+        &self,
+        mesh: &Mesh,
+        topology: &Topology,
+        parent: &[u32],
+        outlet_of: &[u32],
+        blocked: &[bool],
+    ) -> Vec<bool> {
+        let nodes = self.len();
+        // Subtree height and whether it reaches an outlet, children before parents.
+        let mut height = vec![0u32; nodes];
+        let mut reaches = vec![false; nodes];
+        // Whether it runs into a cut handle (a piece beside a `blocked` vertex): only the
+        // cut's neighbours are looked at.
+        let mut at_cut = vec![false; nodes];
+        for v in (0..blocked.len() as u32).map(VertexId).filter(|v| blocked[v.idx()]) {
+            topology.for_each_neighbour(v, |w| {
+                if let Some(d) = self.node_of(w) {
+                    at_cut[d as usize] = true;
+                }
+            });
+        }
+        for d in (0..nodes).rev() {
+            reaches[d] |= outlet_of[d] != NONE;
+            let p = parent[d];
+            if p != NONE {
+                height[p as usize] = height[p as usize].max(height[d] + 1);
+                reaches[p as usize] |= reaches[d];
+                at_cut[p as usize] |= at_cut[d];
             }
-        });
-    }
-    for d in (0..nodes).rev() {
-        reaches[d] |= outlet_of[d] != NONE;
-        let p = parent[d];
-        if p != NONE {
-            height[p as usize] = height[p as usize].max(height[d] + 1);
-            reaches[p as usize] |= reaches[d];
-            at_cut[p as usize] |= at_cut[d];
         }
-    }
-    // The tube's radius at a piece: its ring's and its ancestors' mean radii averaged over
-    // `TUBE_LEVELS` levels, so a partial ring (beside an oblique outlet, at a fork) does not
-    // set it alone. Only asked where the front splits, as is the front's step.
-    let tube_radius = |d: u32| {
-        let (mut sum, mut count, mut x) = (0.0, 0, d);
-        while x != NONE && count < TUBE_LEVELS {
-            sum += ring(mesh, pieces.group(x as usize)).1;
-            count += 1;
-            x = parent[x as usize];
+        // The tube's radius at a piece: its ring's and its ancestors' mean radii averaged
+        // over `TUBE_LEVELS` levels, so a partial ring (beside an oblique outlet, at a fork)
+        // does not set it alone. Only asked where the front splits, as is the front's step.
+        let tube_radius = |d: u32| {
+            let (mut sum, mut count, mut x) = (0.0, 0, d);
+            while x != NONE && count < TUBE_LEVELS {
+                sum += ring(mesh, self.pieces.group(x as usize)).1;
+                count += 1;
+                x = parent[x as usize];
+            }
+            sum / count.max(1) as f64
+        };
+        let hop = std::cell::OnceCell::new();
+        let hop = || *hop.get_or_init(|| mean_edge_length(mesh, topology, &self.pieces));
+        let mut children = vec![0u32; nodes];
+        for &p in parent {
+            if p != NONE {
+                children[p as usize] += 1;
+            }
         }
-        sum / count.max(1) as f64
-    };
-    let hop = std::cell::OnceCell::new();
-    let hop = || *hop.get_or_init(|| mean_edge_length(mesh, topology, &pieces));
-    let mut children = vec![0u32; nodes];
-    for &p in &parent {
-        if p != NONE {
-            children[p as usize] += 1;
+        let mut keep = vec![false; nodes];
+        for d in 0..nodes {
+            let p = parent[d];
+            keep[d] = if p == NONE {
+                self.node_level[d] == 0
+            } else if !keep[p as usize] {
+                false
+            } else if children[p as usize] == 1
+                || (reaches[d] && height[d] + 1 >= MIN_OUTLET_LEVELS)
+            {
+                true
+            } else {
+                let long = if at_cut[d] { CUT_STUB_RADII } else { 1.0 } * tube_radius(p);
+                height[d] + 1 >= MIN_LEVELS && (height[d] + 1) as f64 * hop() >= long
+            };
         }
+        keep
     }
-    let mut keep = vec![false; nodes];
+}
+
+/// Each branch's nodes, the branch it leaves from and the outlet it ends at.
+type Chains = (Vec<Vec<u32>>, Vec<Option<usize>>, Vec<Option<usize>>);
+
+/// The kept nodes chained into branches: a node continues its parent's branch when it is the
+/// parent's only kept child, else starts one.
+fn branches(parent: &[u32], keep: &[bool], outlet_of: &[u32]) -> Chains {
+    let nodes = parent.len();
     let mut kept_children = vec![0u32; nodes];
     for d in 0..nodes {
-        let p = parent[d];
-        keep[d] = if p == NONE {
-            node_level[d] == 0
-        } else if !keep[p as usize] {
-            false
-        } else if children[p as usize] == 1 || (reaches[d] && height[d] + 1 >= MIN_OUTLET_LEVELS) {
-            true
-        } else {
-            let long = if at_cut[d] { CUT_STUB_RADII } else { 1.0 } * tube_radius(p);
-            height[d] + 1 >= MIN_LEVELS && (height[d] + 1) as f64 * hop() >= long
-        };
-        if keep[d] && p != NONE {
-            kept_children[p as usize] += 1;
+        if keep[d] && parent[d] != NONE {
+            kept_children[parent[d] as usize] += 1;
         }
     }
-    // A pruned notch may have been the last piece at its outlet: the last kept one ends it.
-    let (outlet_of, _) = designate(&|d| keep[d as usize]);
-    let meetings = (0..nodes)
-        .filter(|&d| keep[d] && second_parent[d] != NONE && keep[second_parent[d] as usize])
-        .count();
-
-    // Chains of pieces into branches.
     let mut branch_of = vec![NONE; nodes];
     let mut branch_nodes: Vec<Vec<u32>> = Vec::new();
     let mut branch_parent: Vec<Option<usize>> = Vec::new();
@@ -318,15 +408,7 @@ pub(crate) fn front_tree(
             (outlet_of[last] != NONE).then(|| outlet_of[last] as usize)
         })
         .collect();
-    FrontTree {
-        pieces,
-        chains: branch_nodes,
-        parents: branch_parent,
-        ends,
-        meetings,
-        cuts,
-        unreached_outlets,
-    }
+    (branch_nodes, branch_parent, ends)
 }
 
 impl FrontTree {

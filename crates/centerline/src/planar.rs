@@ -85,7 +85,6 @@ pub(crate) fn refine(
     end: End<'_>,
     blocked: &[bool],
 ) -> RawLine {
-    let pos = |v: VertexId| DVec3::from(mesh.position(v).map(f64::from));
     let rings: Vec<(DVec3, f64)> = (0..sections.len())
         .into_par_iter()
         .with_min_len(64)
@@ -94,21 +93,8 @@ pub(crate) fn refine(
     let inlet = start.section(mesh);
     let outlet = end.section(mesh);
 
-    // Stations: inner rings a quarter of a radius apart along the ring centroids (closer
-    // cuts add points, not accuracy). Each keeps its current point, or None once dropped.
-    let mut stations = Vec::new();
-    let mut travelled = 0.0;
-    let inner = 1..sections.len().saturating_sub(1);
-    for (k, pair) in rings.windows(2).enumerate().map(|(i, w)| (i + 1, w)) {
-        if !inner.contains(&k) {
-            continue;
-        }
-        travelled += pair[0].0.distance(pair[1].0);
-        if travelled >= 0.25 * pair[1].1 {
-            stations.push(k);
-            travelled = 0.0;
-        }
-    }
+    // Each station keeps its current point, or None once dropped.
+    let stations = stations(&rings);
     let mut points: Vec<Option<DVec3>> = stations.iter().map(|&k| Some(rings[k].0)).collect();
     let mut radii: Vec<f64> = stations.iter().map(|&k| rings[k].1).collect();
     let mut areas: Vec<f64> = vec![0.0; stations.len()];
@@ -116,6 +102,7 @@ pub(crate) fn refine(
     // wall distance starts.
     let mut wall_vertices: Vec<Option<VertexId>> = vec![None; stations.len()];
     let mut crescents = Vec::new();
+    let surface = Surface { mesh, topology, blocked };
     for pass in 0..PASSES {
         let last = pass + 1 == PASSES;
         let kept: Vec<usize> = (0..points.len()).filter(|&i| points[i].is_some()).collect();
@@ -134,57 +121,9 @@ pub(crate) fn refine(
             .zip(&tangents)
             .map(|(&i, &(t, bend))| {
                 let k = stations[i];
-                let p = points[i].expect("kept");
-                let plane = Plane { origin: p, normal: t };
+                let plane = Plane { origin: points[i].expect("kept"), normal: t };
                 let section = sections.as_csr().group(k);
-                let seed = section.iter().copied().min_by(|&a, &b| {
-                    (pos(a) - p).dot(t).abs().total_cmp(&(pos(b) - p).dot(t).abs())
-                })?;
-                let ring_r = rings[k].1;
-                let max_faces = 64 + 8 * section.len();
-                let mut edges = Vec::new();
-                let mut polygon =
-                    cut_polygon_edges(mesh, topology, &plane, seed, max_faces, Some(&mut edges))?;
-                if !blocked.is_empty() && edges.iter().flatten().any(|&v| blocked[v as usize]) {
-                    return None;
-                }
-                let (mut centroid, mut area, perimeter) = polygon_centroid(&polygon, t)?;
-                // The chords cut inside the wall, unevenly around the section. The wall
-                // section is taken about the cut's origin, the last pass's point: the passes
-                // re-centre it.
-                if let Some(wall) = wall_section(mesh, &plane, p, bend, &mut polygon, &edges, area)
-                {
-                    (centroid, area) = wall;
-                }
-                let equivalent = (area / std::f64::consts::PI).sqrt();
-                // A cut far from its ring (the passes can walk a cut away along a dilated,
-                // bent stretch), much longer than it (the plane ran along the wall) or much
-                // smaller (it caught a pocket of the wall, not the lumen).
-                let plausible = centroid.distance(rings[k].0) < 1.5 * ring_r
-                    && perimeter < 4.0 * std::f64::consts::TAU * ring_r
-                    && equivalent > 0.3 * ring_r
-                    && equivalent < 3.0 * ring_r;
-                if !plausible {
-                    return None;
-                }
-                // The radii only for the cuts that are kept.
-                if last {
-                    let (_, mean) = radii_about(&polygon, centroid);
-                    let nearest = edges.iter().flatten().copied().min_by(|&a, &b| {
-                        let d = |v: u32| pos(VertexId(v)).distance_squared(centroid);
-                        d(a).total_cmp(&d(b))
-                    });
-                    // A bent, flattened lumen's section is a crescent, and its area centroid
-                    // can lie outside it: the output point is then the section's pole.
-                    let pole = match polygon_contains(&polygon, t, centroid) {
-                        true => None,
-                        false => Some(polygon_pole(&polygon, t)?),
-                    };
-                    let wall = nearest.map(VertexId);
-                    Some(Cut { centroid, radius: mean, area, wall, pole })
-                } else {
-                    Some(Cut { centroid, radius: equivalent, area, wall: None, pole: None })
-                }
+                surface.cut(section, rings[k], plane, bend, last)
             })
             .collect();
         for (&i, cut) in kept.iter().zip(cuts) {
@@ -203,6 +142,8 @@ pub(crate) fn refine(
         }
     }
 
+    let kept = points.iter().zip(radii).zip(areas).zip(wall_vertices);
+    let kept = kept.filter_map(|(((p, r), a), w)| p.map(|p| (p, r, a, w)));
     let mut raw = RawLine {
         crescents,
         points: vec![inlet.0],
@@ -210,19 +151,107 @@ pub(crate) fn refine(
         areas: vec![inlet.2],
         walls: vec![start.vertices().to_vec()],
     };
-    for (i, p) in points.iter().enumerate() {
-        if let Some(p) = p {
-            raw.points.push(*p);
-            raw.radii.push(radii[i]);
-            raw.areas.push(areas[i]);
-            raw.walls.push(wall_vertices[i].iter().copied().collect());
-        }
+    for (p, r, a, w) in kept {
+        raw.points.push(p);
+        raw.radii.push(r);
+        raw.areas.push(a);
+        raw.walls.push(w.into_iter().collect());
     }
     raw.points.push(outlet.0);
     raw.radii.push(outlet.1);
     raw.areas.push(outlet.2);
     raw.walls.push(end.vertices().to_vec());
     raw
+}
+
+/// The inner rings a cut is made at: a quarter of a radius apart along the ring centroids
+/// (closer cuts add points, not accuracy).
+fn stations(rings: &[(DVec3, f64)]) -> Vec<usize> {
+    let mut stations = Vec::new();
+    let mut travelled = 0.0;
+    let inner = 1..rings.len().saturating_sub(1);
+    for (k, pair) in rings.windows(2).enumerate().map(|(i, w)| (i + 1, w)) {
+        if !inner.contains(&k) {
+            continue;
+        }
+        travelled += pair[0].0.distance(pair[1].0);
+        if travelled >= 0.25 * pair[1].1 {
+            stations.push(k);
+            travelled = 0.0;
+        }
+    }
+    stations
+}
+
+/// The surface the cuts are made on: a cut crossing an edge of a `blocked` vertex is
+/// dropped (none if it is empty).
+struct Surface<'a> {
+    mesh: &'a Mesh,
+    topology: &'a Topology,
+    blocked: &'a [bool],
+}
+
+impl Surface<'_> {
+    /// The cut of `plane` through the section `section` (whose ring is `ring`): its
+    /// centroid, wall-aware, and (in the `last` pass) its radii and wall vertex; `None`
+    /// where the cut is lost or implausible.
+    fn cut(
+        &self,
+        section: &[VertexId],
+        ring: (DVec3, f64),
+        plane: Plane,
+        bend: DVec3,
+        last: bool,
+    ) -> Option<Cut> {
+        let Surface { mesh, topology, blocked } = *self;
+        let pos = |v: VertexId| DVec3::from(mesh.position(v).map(f64::from));
+        let (p, t) = (plane.origin, plane.normal);
+        let seed = section
+            .iter()
+            .copied()
+            .min_by(|&a, &b| (pos(a) - p).dot(t).abs().total_cmp(&(pos(b) - p).dot(t).abs()))?;
+        let ring_r = ring.1;
+        let max_faces = 64 + 8 * section.len();
+        let mut edges = Vec::new();
+        let mut polygon =
+            cut_polygon_edges(mesh, topology, &plane, seed, max_faces, Some(&mut edges))?;
+        if !blocked.is_empty() && edges.iter().flatten().any(|&v| blocked[v as usize]) {
+            return None;
+        }
+        let (mut centroid, mut area, perimeter) = polygon_centroid(&polygon, t)?;
+        // The chords cut inside the wall, unevenly around the section. The wall section is
+        // taken about the cut's origin, the last pass's point: the passes re-centre it.
+        if let Some(wall) = wall_section(mesh, &plane, p, bend, &mut polygon, &edges, area) {
+            (centroid, area) = wall;
+        }
+        let equivalent = (area / std::f64::consts::PI).sqrt();
+        // A cut far from its ring (the passes can walk a cut away along a dilated, bent
+        // stretch), much longer than it (the plane ran along the wall) or much smaller (it
+        // caught a pocket of the wall, not the lumen).
+        let plausible = centroid.distance(ring.0) < 1.5 * ring_r
+            && perimeter < 4.0 * std::f64::consts::TAU * ring_r
+            && equivalent > 0.3 * ring_r
+            && equivalent < 3.0 * ring_r;
+        if !plausible {
+            return None;
+        }
+        if !last {
+            return Some(Cut { centroid, radius: equivalent, area, wall: None, pole: None });
+        }
+        // The radii only for the cuts that are kept.
+        let (_, mean) = radii_about(&polygon, centroid);
+        let nearest = edges.iter().flatten().copied().min_by(|&a, &b| {
+            let d = |v: u32| pos(VertexId(v)).distance_squared(centroid);
+            d(a).total_cmp(&d(b))
+        });
+        // A bent, flattened lumen's section is a crescent, and its area centroid can lie
+        // outside it: the output point is then the section's pole.
+        let pole = match polygon_contains(&polygon, t, centroid) {
+            true => None,
+            false => Some(polygon_pole(&polygon, t)?),
+        };
+        Some(Cut { centroid, radius: mean, area, wall: nearest.map(VertexId), pole })
+    }
 }
 
 /// The refined points smoothed, kept in the bounding box, with their inscribed radii.
