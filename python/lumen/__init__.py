@@ -105,7 +105,7 @@ def read_mesh(
     max_volume_gib: float = 4.0,
 ) -> Tuple[np.ndarray, np.ndarray]:
     """A mesh file's ``(vertices, faces)``, float32 (n, 3) and uint32 (m, 3); a volume file
-    is meshed as `extract` would mesh it ."""
+    is meshed as `extract` would mesh it."""
     v, f, _frame = _lumen.read_mesh(os.fspath(path), _options(locals()))
     return v, f
 
