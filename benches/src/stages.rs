@@ -11,7 +11,7 @@ use lumen_io::{read_mesh, write_centerline, InputCounts};
 use lumen_mesh::Topology;
 use lumen_synth::{colon, ColonParams};
 
-use crate::timing::{fail, median, ms, peak_rss_kb, Context, Result};
+use crate::timing::{fail, median, ms, peak_rss_kb, Context, Result, Table};
 
 /// Generates the colon (PLY and STL) on first use.
 pub fn cached_colon(cache: &Path, triangles: usize, seed: u64) -> Result<PathBuf> {
@@ -29,7 +29,7 @@ pub fn cached_colon(cache: &Path, triangles: usize, seed: u64) -> Result<PathBuf
 
 /// Times each stage on the mesh at `path`, `runs` times, and prints their medians, the
 /// throughput and the peak memory of this process.
-pub fn measure(path: &Path, runs: usize) -> Result<()> {
+pub fn measure(path: &Path, runs: usize, markdown: bool) -> Result<()> {
     let bytes = std::fs::metadata(path)?.len();
     let mut load = Vec::new();
     let mut topo = Vec::new();
@@ -67,34 +67,35 @@ pub fn measure(path: &Path, runs: usize) -> Result<()> {
     }
     let _ = std::fs::remove_file(&out);
     let e2e = median(total);
-    println!(
+    let title = format!(
         "{} ({triangles} triangles, {:.1} MB), {} threads, median of {runs} runs:",
         path.display(),
         bytes as f64 / 1e6,
         rayon::current_num_threads()
     );
-    println!("  {:<28} {:>9}", "stage", "ms");
+    let table = Table::start(markdown, &title, &["stage", "ms", ""], &[28, 9, 0]);
+    let row = |stage: &str, ms: f64, note: String| {
+        table.row(&[stage.to_string(), format!("{ms:.1}"), note]);
+    };
     let load_ms = ms(median(load));
-    println!("  {:<28} {:>9.1}   ({:.2} GB/s)", "load PLY", load_ms, bytes as f64 / load_ms / 1e6);
-    println!("  {:<28} {:>9.1}", "topology", ms(median(topo)));
-    println!("  {:<28} {:>9.1}", "centerline (default)", ms(median(sections)));
-    println!("  {:<28} {:>9.1}", "centerline (--method paper)", ms(median(paper)));
-    println!("  {:<28} {:>9.1}", "write CSV", ms(median(write)));
-    println!("  {:<28} {:>9.1}", "end to end", ms(e2e));
-    println!(
-        "  {:<28} {:>9.2} M/s",
-        "triangles per second",
-        triangles as f64 / e2e.as_secs_f64() / 1e6
-    );
+    row("load PLY", load_ms, format!("{:.2} GB/s", bytes as f64 / load_ms / 1e6));
+    row("topology", ms(median(topo)), String::new());
+    row("centerline (default)", ms(median(sections)), String::new());
+    row("centerline (--method paper)", ms(median(paper)), String::new());
+    row("write CSV", ms(median(write)), String::new());
+    let rate = triangles as f64 / e2e.as_secs_f64() / 1e6;
+    row("end to end", ms(e2e), format!("{rate:.2} M triangles/s"));
     if let Some(kb) = peak_rss_kb() {
-        println!("  {:<28} {:>9.1} MB", "peak resident memory", kb as f64 / 1024.0);
+        let peak = format!("peak resident memory {:.1} MB", kb as f64 / 1024.0);
+        table.row(&["memory".into(), String::new(), peak]);
     }
     Ok(())
 }
 
 /// The whole `exe extract INPUT -o OUT.csv --quiet` process for each input, median of `runs`.
-pub fn whole_process(exe: &Path, inputs: &[&Path], runs: usize) -> Result<()> {
-    println!("whole process (`lumen extract MESH -o OUT.csv`), median of {runs} runs:");
+pub fn whole_process(exe: &Path, inputs: &[&Path], runs: usize, markdown: bool) -> Result<()> {
+    let title = format!("whole process (`lumen extract MESH -o OUT.csv`), median of {runs} runs:");
+    let table = Table::start(markdown, &title, &["input", "ms"], &[44, 9]);
     for input in inputs {
         let out = std::env::temp_dir().join(format!("lumen-bench-{}.csv", std::process::id()));
         let times: Vec<Duration> = (0..runs)
@@ -118,7 +119,7 @@ pub fn whole_process(exe: &Path, inputs: &[&Path], runs: usize) -> Result<()> {
             .collect::<Result<_>>()?;
         let _ = std::fs::remove_file(&out);
         let name = input.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-        println!("  {name:<44} {:>9.1} ms", ms(median(times)));
+        table.row(&[name, format!("{:.1}", ms(median(times)))]);
     }
     Ok(())
 }

@@ -56,3 +56,47 @@ pub fn peak_rss_kb() -> Option<u64> {
     let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
     line.split_whitespace().nth(1)?.parse().ok()
 }
+
+/// A table of a report: aligned text for the terminal, or Markdown (`lumen bench
+/// --markdown`) to paste into docs/ as it is.
+pub struct Table {
+    markdown: bool,
+    widths: Vec<usize>,
+}
+
+impl Table {
+    /// Prints `title` and the header; `widths` are the text columns' widths (the first left
+    /// aligned, the others right aligned).
+    pub fn start(markdown: bool, title: &str, header: &[&str], widths: &[usize]) -> Self {
+        let table = Self { markdown, widths: widths.to_vec() };
+        if markdown {
+            println!("\n{title}\n");
+        } else {
+            println!("{title}");
+        }
+        table.row(&header.iter().map(|h| h.to_string()).collect::<Vec<_>>());
+        if markdown {
+            println!("|{}", "---|".repeat(header.len()));
+        }
+        table
+    }
+
+    /// Prints one row.
+    pub fn row(&self, cells: &[String]) {
+        if self.markdown {
+            println!("| {} |", cells.join(" | "));
+            return;
+        }
+        let mut line = String::from(" ");
+        for (i, cell) in cells.iter().enumerate() {
+            let w = self.widths.get(i).copied().unwrap_or(0);
+            // A column of width 0 is free text after the figures.
+            line += &match (i, w) {
+                (0, _) => format!(" {cell:<w$}"),
+                (_, 0) => format!("   {cell}"),
+                _ => format!(" {cell:>w$}"),
+            };
+        }
+        println!("{}", line.trim_end());
+    }
+}

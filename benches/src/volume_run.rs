@@ -14,7 +14,7 @@ use lumen_volume::{
     read_volume, surface, write_volume, Frame, ReadOptions, Selection, Volume, VoxelData,
 };
 
-use crate::timing::{median, ms, peak_rss_kb};
+use crate::timing::{median, ms, peak_rss_kb, Table};
 
 /// The colon fills about 1.5% of the benchmark volume's voxels.
 const FILL: f64 = 0.015;
@@ -26,18 +26,27 @@ pub fn run(
     seed: u64,
     runs: usize,
     kimimaro: Option<&Path>,
+    markdown: bool,
 ) -> Result<()> {
     let gz = cached_volume(cache, dims, seed)?;
     let raw = gz.with_extension("").with_extension("nii");
     let exe = std::env::current_exe()?;
     for input in [&gz, &raw] {
-        let status = Command::new(&exe).args(["bench", "--measure-volume"]).arg(input).status()?;
+        let mut child = Command::new(&exe);
+        child.args(["bench", "--measure-volume"]).arg(input);
+        if markdown {
+            child.arg("--markdown");
+        }
+        let status = child.status()?;
         if !status.success() {
             return Err(fail(format!("the measuring process failed ({status})")));
         }
     }
     println!();
-    println!("whole process (`lumen extract VOLUME --label 1 -o OUT.csv`), median of {runs} runs, interleaved:");
+    let title = format!(
+        "whole process (`lumen extract VOLUME --label 1 -o OUT.csv`), median of {runs} runs, \
+         interleaved:"
+    );
     let out = std::env::temp_dir().join(format!("lumen-bench-volume-{}.csv", std::process::id()));
     let mut times = vec![Vec::new(); 2];
     let mut kimi: Vec<Duration> = Vec::new();
@@ -75,28 +84,30 @@ pub fn run(
     }
     let _ = std::fs::remove_file(&out);
     let (t_gz, t_raw) = (ms(median(times[0].clone())), ms(median(times[1].clone())));
-    println!("  {:<44} {:>10.1} ms", gz.file_name().unwrap().to_string_lossy(), t_gz);
-    println!("  {:<44} {:>10.1} ms", raw.file_name().unwrap().to_string_lossy(), t_raw);
+    let table = Table::start(markdown, &title, &["input", "ms", ""], &[44, 10, 0]);
+    let name =
+        |p: &Path| p.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+    table.row(&[name(&gz), format!("{t_gz:.1}"), String::new()]);
+    table.row(&[name(&raw), format!("{t_raw:.1}"), String::new()]);
     if kimimaro.is_some() {
         let t_kimi = ms(median(kimi));
         kimi_inner.sort_by(f64::total_cmp);
         let inner = 1e3 * kimi_inner[kimi_inner.len() / 2];
-        println!(
-            "  {:<44} {:>10.1} ms   (skeletonize alone {inner:.1} ms)",
-            "kimimaro, .nii.gz", t_kimi
-        );
-        println!(
-            "  kimimaro / lumen: {:.1} (.nii.gz), {:.1} (.nii); skeletonize alone / lumen .nii.gz: {:.1}",
+        let alone = format!("skeletonize alone {inner:.1} ms");
+        table.row(&["kimimaro, .nii.gz".into(), format!("{t_kimi:.1}"), alone]);
+        let ratios = format!(
+            "{:.1} (.nii.gz), {:.1} (.nii); skeletonize alone / lumen .nii.gz: {:.1}",
             t_kimi / t_gz,
             t_kimi / t_raw,
             inner / t_gz
         );
+        table.row(&["kimimaro / lumen".into(), String::new(), ratios]);
     }
     Ok(())
 }
 
 /// Stage times of one volume in this process: read (and inflate), surface, centerline.
-pub fn measure(path: &Path) -> Result<()> {
+pub fn measure(path: &Path, markdown: bool) -> Result<()> {
     let bytes = std::fs::metadata(path)?.len();
     let t0 = Instant::now();
     let volume = read_volume(path, &ReadOptions::default())?;
@@ -106,26 +117,30 @@ pub fn measure(path: &Path) -> Result<()> {
     let topology = Topology::build(&mesh)?;
     let tree: CenterlineTree = extract_tree_with_topology(&mesh, &topology, &Options::default())?;
     let t3 = Instant::now();
-    println!(
+    let title = format!(
         "{} ({:?} voxels, {:.1} MB on disk), {} threads:",
         path.display(),
         volume.dims,
         bytes as f64 / 1e6,
         rayon::current_num_threads()
     );
-    println!("  {:<28} {:>9.1} ms", "read", ms(t1 - t0));
-    println!("  {:<28} {:>9.1} ms   ({} triangles)", "surface", ms(t2 - t1), mesh.face_count());
-    println!("  {:<28} {:>9.1} ms   ({} branches)", "centerline", ms(t3 - t2), tree.len());
-    println!("  {:<28} {:>9.1} ms", "total", ms(t3 - t0));
+    let table = Table::start(markdown, &title, &["stage", "ms", ""], &[28, 9, 0]);
+    let row = |stage: &str, d: Duration, note: String| {
+        table.row(&[stage.to_string(), format!("{:.1}", ms(d)), note]);
+    };
+    row("read", t1 - t0, String::new());
+    row("surface", t2 - t1, format!("{} triangles", mesh.face_count()));
+    row("centerline", t3 - t2, format!("{} branches", tree.len()));
+    row("total", t3 - t0, String::new());
     if let Some(kb) = peak_rss_kb() {
         let voxels = volume.voxel_count() as f64 * volume.data.scalar().size() as f64;
-        println!(
-            "  {:<28} {:>9.1} MB   ({:.1} MB over the volume's {:.1} MB)",
-            "peak resident memory",
+        let peak = format!(
+            "peak resident memory {:.1} MB ({:.1} MB over the volume's {:.1} MB)",
             kb as f64 / 1024.0,
             kb as f64 / 1024.0 - voxels / (1 << 20) as f64,
             voxels / (1 << 20) as f64
         );
+        table.row(&["memory".into(), String::new(), peak]);
     }
     Ok(())
 }

@@ -13,7 +13,8 @@ use crate::exit::BadInput;
 #[derive(clap::Args)]
 #[command(after_help = "Examples:\n  lumen bench\n  lumen bench --triangles 4000000 --runs 7\n  \
                         lumen bench --volume --runs 5 --kimimaro /path/to/venv/bin/python\n  \
-                        lumen bench --baseline ../lumen-8120c6c/target/release/lumen --runs 11")]
+                        lumen bench --baseline ../lumen-8120c6c/target/release/lumen --runs 11\n  \
+                        lumen bench --markdown >> docs/performance.md")]
 pub struct Args {
     /// Triangles of the colon-like mesh.
     #[arg(long, default_value_t = 1_000_000)]
@@ -50,41 +51,48 @@ pub struct Args {
     /// Measure an existing volume (used for the child process).
     #[arg(long, hide = true)]
     measure_volume: Option<PathBuf>,
+    /// Print the tables as Markdown (for docs/performance.md).
+    #[arg(long)]
+    markdown: bool,
 }
 
 pub fn run(args: Args) -> Result<()> {
     let harness = |r: lumen_benches::Result<()>| r.map_err(|e| anyhow::anyhow!(e));
     if let Some(mesh) = &args.measure {
-        return harness(stages::measure(mesh, args.runs));
+        return harness(stages::measure(mesh, args.runs, args.markdown));
     }
     if let Some(volume) = &args.measure_volume {
-        return harness(volume_run::measure(volume));
+        return harness(volume_run::measure(volume, args.markdown));
     }
     if let Some(baseline) = &args.baseline {
         if !baseline.is_file() {
             let message = format!("--baseline {}: no such program", baseline.display());
             return Err(BadInput(message).into());
         }
-        return harness(baseline::run(baseline, &args.cache, args.runs));
+        return harness(baseline::run(baseline, &args.cache, args.runs, args.markdown));
     }
     if args.volume {
         let kimimaro = args.kimimaro.as_deref();
-        return harness(volume_run::run(&args.cache, args.dims, args.seed, args.runs, kimimaro));
+        let (cache, dims, seed, runs, md) =
+            (&args.cache, args.dims, args.seed, args.runs, args.markdown);
+        return harness(volume_run::run(cache, dims, seed, runs, kimimaro, md));
     }
     let mesh = harness_value(stages::cached_colon(&args.cache, args.triangles, args.seed))?;
     let stl = mesh.with_extension("stl");
     let exe = std::env::current_exe()?;
     // The stages run in a child process so that its peak memory is the pipeline's alone,
     // not the generator's.
-    let status = Command::new(&exe)
-        .args(["bench", "--runs", &args.runs.to_string(), "--measure"])
-        .arg(&mesh)
-        .status()?;
+    let mut child = Command::new(&exe);
+    child.args(["bench", "--runs", &args.runs.to_string(), "--measure"]).arg(&mesh);
+    if args.markdown {
+        child.arg("--markdown");
+    }
+    let status = child.status()?;
     if !status.success() {
         bail!("the measuring process failed ({status})");
     }
     println!();
-    harness(stages::whole_process(&exe, &[&mesh, &stl], args.runs))
+    harness(stages::whole_process(&exe, &[&mesh, &stl], args.runs, args.markdown))
 }
 
 fn harness_value<T>(r: lumen_benches::Result<T>) -> Result<T> {
