@@ -72,9 +72,10 @@ def _arrays(vertices: Any, faces: Any) -> Arrays:
             raise MeshError(f"faces must be integer vertex indices, not {f.dtype}")
         else:
             f = f.astype(np.int64)
-    # The native reader takes native byte order only.
+    # The native reader takes aligned data in native byte order (a field of a packed record
+    # array is neither): those are copied, everything else is read where it is.
     if not v.dtype.isnative:
         v = v.astype(v.dtype.newbyteorder("="))
     if not f.dtype.isnative:
         f = f.astype(f.dtype.newbyteorder("="))
-    return v, f
+    return np.require(v, requirements="A"), np.require(f, requirements="A")

@@ -7,7 +7,7 @@ import os
 import time
 from typing import Any, Dict
 
-from .errors import MeshError
+from .errors import LumenError
 
 FORMATS = ("csv", "ply", "json", "swc", "obj", "vtp", "mrk.json")
 
@@ -31,6 +31,7 @@ def process_file(
     path: "os.PathLike[str] | str",
     out_dir: "os.PathLike[str] | str",
     format: str = "vtp",
+    overwrite: bool = False,
     **options: Any,
 ) -> Dict[str, Any]:
     """Extracts `path` into `out_dir` (see `output_path`) and returns one row: ``input``,
@@ -39,8 +40,9 @@ def process_file(
     for bad input).
 
     Idempotent: an output newer than its input is kept, so a retried or repeated task writes
-    nothing twice; the writer replaces the output atomically, so a task killed mid-way
-    leaves no partial file. The options are `lumen.extract`'s.
+    nothing twice (``overwrite=True`` extracts again, for a run with other options: the
+    check is by time only); the writer replaces the output atomically, so a task killed
+    mid-way leaves no partial file. The options are `lumen.extract`'s.
     """
     from . import extract
 
@@ -52,14 +54,17 @@ def process_file(
     row: Dict[str, Any] = {"input": path, "output": output, "summary": None, "error": None}
     start = time.perf_counter()
     try:
-        if os.path.exists(output) and os.path.getmtime(output) >= os.path.getmtime(path):
+        fresh = os.path.exists(output) and os.path.getmtime(output) >= os.path.getmtime(path)
+        if fresh and not overwrite:
             row.update(status="kept", ok=True)
         else:
             os.makedirs(os.fspath(out_dir), exist_ok=True)
             cl = extract(path, **options)
             cl.save(output)
             row.update(status="done", ok=True, summary=cl.summary)
-    except (MeshError, OSError) as e:
+    except (LumenError, OSError) as e:
+        # Bad input (MeshError), or a bug in lumen: either way this file's row, not the end
+        # of the whole cohort.
         row.update(status="failed", ok=False, output=None, error=str(e))
     row["seconds"] = time.perf_counter() - start
     return row

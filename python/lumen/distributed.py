@@ -16,7 +16,7 @@ import os
 import uuid
 from typing import Any, Dict, Iterable, List, Optional
 
-from .cohort import process_file
+from .cohort import FORMATS, output_path, process_file
 
 
 def map(
@@ -39,6 +39,16 @@ def map(
     """
     paths = [os.fspath(p) for p in paths]
     out_dir = os.fspath(out_dir)
+    format = format.lstrip(".").lower()
+    if format not in FORMATS:
+        raise ValueError(f"format {format!r}: one of {', '.join(FORMATS)}")
+    # Two inputs with one name would write one output: refused before anything runs, as
+    # `lumen extract --out-dir` refuses them.
+    seen: Dict[str, str] = {}
+    for p in paths:
+        out = output_path(p, out_dir, format)
+        if seen.setdefault(out, p) != p:
+            raise ValueError(f"{seen[out]} and {p} would both write {out}")
     options.setdefault("threads", 1)
     if engine == "dask":
         return _dask(paths, out_dir, client, format, retries, options)

@@ -34,6 +34,20 @@ def test_process_file_is_idempotent_and_returns_errors(cohort, tmp_path):
     bad = lumen.process_file(cohort[13], tmp_path)
     assert bad["status"] == "failed" and not bad["ok"] and "case13.ply" in bad["error"]
     assert not os.path.exists(tmp_path / "case13_centerline.vtp")
+    redone = lumen.process_file(cohort[0], tmp_path, format="csv", overwrite=True, step=2.0)
+    assert redone["status"] == "done"
+    assert redone["summary"]["point_count"] != row["summary"]["point_count"]
+
+
+def test_map_refuses_two_inputs_with_one_output_name(cohort, tmp_path):
+    twin = tmp_path / "elsewhere"
+    twin.mkdir()
+    copy = twin / os.path.basename(cohort[0])
+    copy.write_bytes(open(cohort[0], "rb").read())
+    with pytest.raises(ValueError, match="would both write"):
+        lumen.distributed.map([cohort[0], str(copy)], tmp_path / "out", client=object())
+    with pytest.raises(ValueError, match="format"):
+        lumen.distributed.map(cohort, tmp_path / "out", client=object(), format="png")
 
 
 def check_rows(rows, cohort, out_dir, ext):

@@ -65,7 +65,7 @@ def test_hostile_inputs_never_crash_the_interpreter(tmp_path):
                 v[rng.integers(0, max(n, 1)) % max(n, 1):] = np.inf
             try:
                 lumen.extract((v, f))
-            except (lumen.MeshError, lumen.LumenError):
+            except lumen.MeshError:
                 pass
             data = rng.integers(0, 256, size=int(rng.integers(0, 400)), dtype=np.uint8).tobytes()
             for ext, head in (("ply", b"ply\\nformat binary_little_endian 1.0\\n"), ("stl", b""),

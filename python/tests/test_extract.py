@@ -48,8 +48,17 @@ def test_non_contiguous_views_are_read_in_place(helix, cli_csv):
     fortran = np.asfortranarray(f.astype(np.int64))
     assert not fortran.flags.c_contiguous
     same_as_cli(lumen.extract((strided, fortran)), cli_csv)
-    reversed_rows = f[::-1][::-1]
-    same_as_cli(lumen.extract((v, reversed_rows)), cli_csv)
+    # Negative strides: the faces in reverse order give the same surface.
+    backwards = f[::-1]
+    assert backwards.strides[0] < 0
+    np.testing.assert_array_equal(
+        lumen.extract((v, backwards)).points, lumen.extract((v, backwards.copy())).points
+    )
+    # A field of a packed record array is misaligned: read through an aligned copy.
+    packed = np.zeros(len(f), dtype=[("n", "u1"), ("i", "<u4", 3)])
+    packed["i"] = f
+    assert not packed["i"].flags.aligned
+    same_as_cli(lumen.extract((v, packed["i"])), cli_csv)
     big_endian = v.astype(">f4")
     same_as_cli(lumen.extract((big_endian, f)), cli_csv)
 

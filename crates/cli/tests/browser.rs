@@ -105,6 +105,17 @@ fn the_html_view_draws_the_surface_and_the_radius_colours_in_chromium() {
         .collect();
     assert!(console.is_empty(), "console: {console:#?}");
 
+    // A click on the line's middle point (`#pick`) reports its branch, arc length and radii.
+    let pick = PathBuf::from(format!("{}#pick", page.display()));
+    let dom = browse(&chromium, &dir.join("profile-pick"), &["--dump-dom"], &pick);
+    let html = String::from_utf8_lossy(&dom.stdout);
+    let picked = html.split("data-picked=\"").nth(1).and_then(|p| p.split('"').next());
+    let picked =
+        picked.unwrap_or_else(|| panic!("nothing picked: {}", &html[..html.len().min(400)]));
+    for what in ["branch       0", "arc length", "radius", "section r."] {
+        assert!(picked.contains(what), "{what} not in {picked}");
+    }
+
     // The picture alone (`#bare` hides the panels).
     let shot = dir.join("view.png");
     let bare = PathBuf::from(format!("{}#bare", page.display()));

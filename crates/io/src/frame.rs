@@ -27,13 +27,52 @@ pub fn declared_frame(path: &Path) -> Option<&'static str> {
     } else if name.ends_with(".ply") {
         &text[..text.find("end_header")?]
     } else if name.ends_with(".obj") {
-        let end: usize = text.lines().take_while(|l| l.starts_with('#')).map(|l| l.len() + 1).sum();
-        &text[..end.min(text.len())]
+        // The leading comment lines, each with its own line ending (CRLF included).
+        let end: usize =
+            text.split_inclusive('\n').take_while(|l| l.starts_with('#')).map(str::len).sum();
+        &text[..end]
     } else if name.ends_with(".stl") {
-        &text[..text.find('\n').unwrap_or(text.len()).min(80)]
+        // The 80-byte header of a binary STL, or an ASCII STL's first line; sliced on
+        // character boundaries (the lossy text's bytes are not the file's).
+        let line = text.split('\n').next().unwrap_or("");
+        let mut end = line.len().min(80);
+        while !line.is_char_boundary(end) {
+            end -= 1;
+        }
+        &line[..end]
     } else {
         return None;
     };
     let at = region.find("SPACE=")? + "SPACE=".len();
     named(region.get(at..at + 3)?)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn frame_of(name: &str, bytes: &[u8]) -> Option<&'static str> {
+        let dir = std::env::temp_dir().join(format!("lumen-frame-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join(name);
+        std::fs::write(&path, bytes).unwrap();
+        declared_frame(&path)
+    }
+
+    #[test]
+    fn headers_with_crlf_and_multibyte_text_are_read_without_a_panic() {
+        let obj = "# lumen é SPACE=RAS\r\n# ünïcode\r\nv 0 0 0\r\n".as_bytes();
+        assert_eq!(frame_of("a.obj", obj), Some("RAS"));
+        // A multibyte character across the STL header's 80th byte, and invalid UTF-8.
+        let mut stl = b"solid SPACE=LPS ".to_vec();
+        while stl.len() < 79 {
+            stl.push(b'x');
+        }
+        stl.extend("é€".as_bytes());
+        stl.extend([0xff, 0xfe, b'\n']);
+        assert_eq!(frame_of("b.stl", &stl), Some("LPS"));
+        let mut binary = vec![0xe2u8; 84];
+        binary[..10].copy_from_slice(b"SPACE=RAS ");
+        assert_eq!(frame_of("c.stl", &binary), Some("RAS"));
+    }
 }

@@ -58,6 +58,13 @@ impl ExtractOptions {
                 message: "must be a positive distance",
             });
         }
+        if self.chain && self.largest {
+            return Err(PipelineError::Option {
+                option: "--chain",
+                value: "with --largest".into(),
+                message: "chains all the pieces; --largest keeps one",
+            });
+        }
         if let Some(w) = self.weld_tolerance.filter(|w| !(w.is_finite() && *w >= 0.0)) {
             return Err(PipelineError::Option {
                 option: "--weld-tolerance",
@@ -98,6 +105,26 @@ pub struct Extraction {
     /// The buffers built on the way (the repaired mesh, the topology), handed back so that
     /// a process about to exit can skip freeing them.
     pub scratch: Scratch,
+}
+
+impl Extraction {
+    /// What `lumen extract` prints on stderr: what the repair changed, and a warning for
+    /// handles.
+    pub fn notes(&self) -> Vec<String> {
+        let mut notes: Vec<String> = self.repair.iter().map(describe_repair).collect();
+        // A closed colon often has a spurious tunnel where two loops touch; the extraction
+        // cuts it open where it is narrowest.
+        if self.handles > 0 {
+            notes.push(format!(
+                "warning: the surface has {h} handle(s) (genus {h}), such as a tunnel where two \
+                 parts touch; {} cycle(s) round them cut at the narrowest place (`lumen check` \
+                 for more)",
+                self.tree.cycles_cut,
+                h = self.handles
+            ));
+        }
+        notes
+    }
 }
 
 /// See [`Extraction::scratch`].

@@ -34,7 +34,8 @@ impl Default for VolumeOptions {
 }
 
 impl VolumeOptions {
-    fn any(&self) -> bool {
+    /// Whether any option asks for something of a volume (a mesh takes none).
+    pub fn any(&self) -> bool {
         self.label.is_some() || self.iso.is_some() || self.frame.is_some() || self.smooth
     }
 }

@@ -16,11 +16,20 @@ fn rows<S: Copy + Sync, T: Send>(
     view: ArrayView2<'_, S>,
     f: impl Fn(usize, [S; 3]) -> Result<T, String> + Sync,
 ) -> Result<Vec<T>, String> {
+    let in_order =
+        || view.outer_iter().enumerate().map(|(i, r)| f(i, [r[0], r[1], r[2]])).collect();
     match view.as_slice() {
         Some(flat) => {
-            flat.par_chunks_exact(3).enumerate().map(|(i, c)| f(i, [c[0], c[1], c[2]])).collect()
+            let rows: Result<Vec<T>, String> = flat
+                .par_chunks_exact(3)
+                .enumerate()
+                .map(|(i, c)| f(i, [c[0], c[1], c[2]]))
+                .collect();
+            // A parallel collect stops at whichever bad row it meets; the error names the
+            // first, as a reader would.
+            rows.or_else(|_| in_order())
         }
-        None => view.outer_iter().enumerate().map(|(i, r)| f(i, [r[0], r[1], r[2]])).collect(),
+        None => in_order(),
     }
 }
 
@@ -143,7 +152,7 @@ pub fn tree_to_dict<'py>(py: Python<'py>, tree: &CenterlineTree) -> PyResult<Bou
         junctions.append((j.point, j.parent, j.children.clone()))?;
     }
     d.set_item("junctions", junctions)?;
-    d.set_item("method", tree.branches.first().map_or("planar", |cl| cl.method.name()))?;
+    d.set_item("method", tree.branches.first().map_or("none", |cl| cl.method.name()))?;
     d.set_item("cycles_cut", tree.cycles_cut)?;
     Ok(d)
 }

@@ -13,7 +13,7 @@ mod threads;
 use std::path::PathBuf;
 
 use lumen_io::{summary, write_tree, InputCounts};
-use lumen_pipeline::{describe_repair, extract, read_input, CheckReport, Extraction};
+use lumen_pipeline::{extract, read_input, CheckReport, Extraction};
 use numpy::PyUntypedArray;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -37,24 +37,7 @@ fn result<'py>(py: Python<'py>, done: Done) -> PyResult<Bound<'py, PyDict>> {
     let d = tree_to_dict(py, &e.tree)?;
     d.set_item("summary", summary(&e.tree, &input).to_string())?;
     d.set_item("input", (input.vertices, input.triangles, input.frame))?;
-    let mut notes: Vec<String> = e.repair.iter().map(describe_repair).collect();
-    if e.handles > 0 {
-        notes.push(format!(
-            "the surface has {} handle(s); {} cycle(s) round them cut at the narrowest place",
-            e.handles, e.tree.cycles_cut
-        ));
-    }
-    if let Some(p) = &e.pieces {
-        notes.push(format!(
-            "{} pieces of {:?} triangles; {} tiny skipped; {} doubling a tube already there, \
-             dropped{}",
-            p.sizes.len() + p.tiny,
-            p.sizes,
-            p.tiny,
-            p.doubled,
-            if p.chained { "; chained" } else { "" }
-        ));
-    }
+    let notes = e.notes();
     d.set_item("notes", notes)?;
     d.set_item("handles", e.handles)?;
     Ok(d)
@@ -94,7 +77,7 @@ fn extract_arrays<'py>(
     options: &Bound<'py, PyDict>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let o = options::from_dict(py, options)?;
-    if o.volume != lumen_pipeline::VolumeOptions::default() {
+    if o.volume.any() {
         return Err(mesh_error(py, "label, iso, frame and smooth are for volume files".into()));
     }
     let mesh = mesh_from_arrays(py, vertices, faces)?;

@@ -67,8 +67,13 @@ pub fn from_dict(py: Python<'_>, d: &Bound<'_, PyDict>) -> PyResult<CallOptions>
         trunk: flag("trunk")?,
         step: get("step").map(|s| s.extract()).transpose()?,
     };
-    if extract.largest && extract.chain {
-        return Err(bad("chain", "cannot be combined with largest"));
+    extract.validate().map_err(|e| mesh_error(py, lumen_pipeline::message(&e)))?;
+    // As the CLI refuses them: options that would be ignored.
+    if extract.weld_tolerance.is_some() && !extract.repair {
+        return Err(bad("weld_tolerance", "only with repair=True"));
+    }
+    if get("inside").is_some() && get("iso").is_none() && inside != Side::Below {
+        return Err(bad("inside", "only with iso"));
     }
     let defaults = VolumeOptions::default();
     let volume = VolumeOptions {

@@ -88,8 +88,9 @@ pub fn view_html(
         "offsets": branches.offsets,
         "viridis": stops,
     });
-    // `</` would end the script block early; JSON allows `<\/`.
-    let json = data.to_string().replace("</", "<\\/");
+    // No `<` at all inside the script block (`</script>` or `<!--` in a file name would end
+    // or change it): JSON spells it `\u003c`.
+    let json = data.to_string().replace('<', "\\u003c");
     let page = TEMPLATE.replacen("/*LUMEN_DATA*/", &json, 1).replacen(
         "<!--LUMEN_TITLE-->",
         &escape(&style.title),

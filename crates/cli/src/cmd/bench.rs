@@ -56,7 +56,9 @@ pub struct Args {
     markdown: bool,
 }
 
-pub fn run(args: Args) -> Result<()> {
+pub fn run(mut args: Args) -> Result<()> {
+    // Medians of nothing are not a measurement.
+    args.runs = args.runs.max(1);
     let harness = |r: lumen_benches::Result<()>| r.map_err(|e| anyhow::anyhow!(e));
     if let Some(mesh) = &args.measure {
         return harness(stages::measure(mesh, args.runs, args.markdown));

@@ -6,7 +6,7 @@ use std::time::Instant;
 use anyhow::{Context, Result};
 use lumen_centerline::{Inlet, Method};
 use lumen_io::{write_tree, InputCounts};
-use lumen_pipeline::{describe_repair, extract_with, ExtractOptions, Pieces, Stage};
+use lumen_pipeline::{extract_with, ExtractOptions, Pieces, Stage};
 
 use crate::exit::BadInput;
 use crate::input::{read_input, VolumeArgs};
@@ -248,18 +248,7 @@ pub fn extract_file(args: &Args, mesh_path: &Path, output: &Path) -> Result<Repo
         }
     })
     .with_context(|| format!("extracting {}", mesh_path.display()))?;
-    let mut notes: Vec<String> = done.repair.iter().map(describe_repair).collect();
-    // A closed colon often has a spurious tunnel where two loops touch; the extraction cuts
-    // it open where it is narrowest.
-    if done.handles > 0 {
-        notes.push(format!(
-            "warning: the surface has {h} handle(s) (genus {h}), such as a tunnel where two \
-             parts touch; {} cycle(s) round them cut at the narrowest place (`lumen check` for \
-             more)",
-            done.tree.cycles_cut,
-            h = done.handles
-        ));
-    }
+    let notes = done.notes();
     progress.stage(format!("writing {}", output.display()));
     let tree = &done.tree;
     write_tree(output, tree, &input).with_context(|| format!("writing {}", output.display()))?;
