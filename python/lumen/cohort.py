@@ -7,6 +7,7 @@ import os
 import time
 from typing import Any, Dict
 
+from . import _lumen
 from .errors import LumenError
 
 FORMATS = ("csv", "ply", "json", "swc", "obj", "vtp", "mrk.json")
@@ -15,16 +16,7 @@ FORMATS = ("csv", "ply", "json", "swc", "obj", "vtp", "mrk.json")
 def output_path(path: "os.PathLike[str] | str", out_dir: "os.PathLike[str] | str", format: str) -> str:
     """Where `process_file` writes `path`'s centerline: ``OUT_DIR/NAME_centerline.FORMAT``,
     the name `lumen extract --out-dir` gives it."""
-    name = os.path.basename(os.fspath(path))
-    for suffix in (".gz", ".GZ"):
-        if name.endswith(suffix):
-            name = name[: -len(suffix)]
-    stem, ext = os.path.splitext(name)
-    if not ext:
-        stem = name
-    if stem.endswith(".seg"):
-        stem = stem[:-4]
-    return os.path.join(os.fspath(out_dir), f"{stem or 'mesh'}_centerline.{format}")
+    return os.path.join(os.fspath(out_dir), _lumen.output_name(os.fspath(path), format))
 
 
 def process_file(

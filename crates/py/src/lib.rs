@@ -203,6 +203,12 @@ fn synth<'py>(
     Ok((v, f, made.1))
 }
 
+/// `NAME_centerline.EXT` for `path`, the name `lumen extract --out-dir` gives its output.
+#[pyfunction]
+fn output_name(path: PathBuf, ext: &str) -> String {
+    lumen_pipeline::output_name(&path, ext).to_string_lossy().into_owned()
+}
+
 /// Makes later calls without `threads=` use this many threads (`None`: one per core).
 #[pyfunction]
 #[pyo3(signature = (threads=None))]
@@ -230,6 +236,7 @@ fn _lumen(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(write_centerline, m)?)?;
     m.add_function(wrap_pyfunction!(synth, m)?)?;
     m.add_function(wrap_pyfunction!(set_num_threads, m)?)?;
+    m.add_function(wrap_pyfunction!(output_name, m)?)?;
     m.add_function(wrap_pyfunction!(_panic_for_test, m)?)?;
     Ok(())
 }
