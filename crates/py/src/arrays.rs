@@ -3,12 +3,12 @@
 use lumen_centerline::{Centerline, CenterlineTree, Junction, Method};
 use lumen_mesh::Mesh;
 use numpy::ndarray::{Array1, Array2, ArrayView2};
-use numpy::{IntoPyArray, PyArray2, PyArrayMethods, PyUntypedArray, PyUntypedArrayMethods};
+use numpy::{
+    IntoPyArray, PyArray2, PyArrayMethods, PyReadonlyArray2, PyUntypedArray, PyUntypedArrayMethods,
+};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 use rayon::prelude::*;
-
-use crate::errors::mesh_error;
 
 /// Rows of an `(n, 3)` view as `[T; 3]`, converted by `f`; one pass, in parallel when the
 /// view is contiguous (no copy beyond this one into lumen's buffer).
@@ -40,60 +40,123 @@ fn shape_of(array: &Bound<'_, PyUntypedArray>, what: &str) -> Result<(), String>
     }
 }
 
-/// Vertices: float32 (taken as they are) or float64 (rounded to float32, as every mesh
-/// reader does), any strides.
-fn positions(array: &Bound<'_, PyUntypedArray>) -> Result<Vec<[f32; 3]>, String> {
-    shape_of(array, "vertices")?;
-    if let Ok(a) = array.cast::<PyArray2<f32>>() {
-        let a = a.readonly();
-        return rows(a.as_array(), |_, p| Ok(p));
-    }
-    if let Ok(a) = array.cast::<PyArray2<f64>>() {
-        let a = a.readonly();
-        return rows(a.as_array(), |_, p| Ok(p.map(|c| c as f32)));
-    }
-    Err(format!("vertices must be float32 or float64, not {}", dtype_name(array)))
+/// A `(vertices, faces)` pair borrowed from numpy, read-only while this lives; its
+/// [`Views`] are read into a mesh without the GIL.
+pub struct Borrowed<'py> {
+    vertices: VertexArray<'py>,
+    faces: FaceArray<'py>,
 }
 
-/// Faces: any integer dtype, any strides; an index that is negative or past u32 names its
-/// face (the range against the vertex count is [`Mesh::new`]'s check).
-fn triangles(array: &Bound<'_, PyUntypedArray>) -> Result<Vec<[u32; 3]>, String> {
-    shape_of(array, "faces")?;
-    macro_rules! try_int {
-        ($($t:ty),*) => {$(
-            if let Ok(a) = array.cast::<PyArray2<$t>>() {
-                let a = a.readonly();
-                return rows(a.as_array(), |face, t| {
-                    let mut out = [0u32; 3];
-                    for (o, v) in out.iter_mut().zip(t) {
-                        *o = u32::try_from(v).ok().filter(|&v| v < u32::MAX).ok_or_else(|| {
-                            format!("face {face} refers to vertex {v}, which is not a vertex index")
-                        })?;
-                    }
-                    Ok(out)
-                });
+/// The arrays of a [`Borrowed`] pair, which other threads may read.
+pub struct Views<'a> {
+    vertices: VertexView<'a>,
+    faces: FaceView<'a>,
+}
+
+enum VertexArray<'py> {
+    F32(PyReadonlyArray2<'py, f32>),
+    F64(PyReadonlyArray2<'py, f64>),
+}
+
+enum VertexView<'a> {
+    F32(ArrayView2<'a, f32>),
+    F64(ArrayView2<'a, f64>),
+}
+
+/// The face arrays of every integer dtype, borrowed and viewed.
+macro_rules! face_types {
+    ($($variant:ident: $t:ty),*) => {
+        enum FaceArray<'py> { $($variant(PyReadonlyArray2<'py, $t>)),* }
+        enum FaceView<'a> { $($variant(ArrayView2<'a, $t>)),* }
+
+        fn borrow_faces<'py>(array: &Bound<'py, PyUntypedArray>) -> Option<FaceArray<'py>> {
+            $(if let Ok(a) = array.cast::<PyArray2<$t>>() {
+                return Some(FaceArray::$variant(a.readonly()));
+            })*
+            None
+        }
+
+        impl FaceArray<'_> {
+            fn view(&self) -> FaceView<'_> {
+                match self { $(FaceArray::$variant(a) => FaceView::$variant(a.as_array())),* }
             }
-        )*};
+        }
+
+        impl FaceView<'_> {
+            /// Any integer dtype, any strides; an index that is negative or past u32 names
+            /// its face (the range against the vertex count is [`Mesh::new`]'s check).
+            fn triangles(&self) -> Result<Vec<[u32; 3]>, String> {
+                match self { $(FaceView::$variant(v) => rows(v.view(), index_triple)),* }
+            }
+        }
+    };
+}
+
+face_types!(U32: u32, I64: i64, I32: i32, U64: u64, U16: u16, I16: i16, U8: u8, I8: i8);
+
+fn index_triple<I: TryInto<u32> + Copy + std::fmt::Display>(
+    face: usize,
+    t: [I; 3],
+) -> Result<[u32; 3], String> {
+    let mut out = [0u32; 3];
+    for (o, v) in out.iter_mut().zip(t) {
+        *o = v.try_into().ok().filter(|&v| v < u32::MAX).ok_or_else(|| {
+            format!("face {face} refers to vertex {v}, which is not a vertex index")
+        })?;
     }
-    try_int!(u32, i64, i32, u64, u16, i16, u8, i8);
-    Err(format!("faces must be an integer array, not {}", dtype_name(array)))
+    Ok(out)
+}
+
+impl<'py> Borrowed<'py> {
+    /// Borrows the pair, checking shapes and dtypes: vertices float32 (taken as they are) or
+    /// float64 (rounded to float32, as every mesh reader does), faces of any integer dtype.
+    pub fn new(
+        vertices: &Bound<'py, PyUntypedArray>,
+        faces: &Bound<'py, PyUntypedArray>,
+    ) -> Result<Self, String> {
+        shape_of(vertices, "vertices")?;
+        shape_of(faces, "faces")?;
+        let vertices = if let Ok(a) = vertices.cast::<PyArray2<f32>>() {
+            VertexArray::F32(a.readonly())
+        } else if let Ok(a) = vertices.cast::<PyArray2<f64>>() {
+            VertexArray::F64(a.readonly())
+        } else {
+            return Err(format!(
+                "vertices must be float32 or float64, not {}",
+                dtype_name(vertices)
+            ));
+        };
+        let Some(faces_array) = borrow_faces(faces) else {
+            return Err(format!("faces must be an integer array, not {}", dtype_name(faces)));
+        };
+        Ok(Self { vertices, faces: faces_array })
+    }
+
+    /// Views of the arrays, for another thread.
+    pub fn views(&self) -> Views<'_> {
+        let vertices = match &self.vertices {
+            VertexArray::F32(a) => VertexView::F32(a.as_array()),
+            VertexArray::F64(a) => VertexView::F64(a.as_array()),
+        };
+        Views { vertices, faces: self.faces.view() }
+    }
+}
+
+impl Views<'_> {
+    /// The mesh, checked as every reader's meshes are: one pass over each array, in
+    /// parallel on the current thread pool, converting as it copies.
+    pub fn mesh(&self) -> Result<Mesh, String> {
+        let positions = match &self.vertices {
+            VertexView::F32(v) => rows(v.view(), |_, p| Ok(p))?,
+            VertexView::F64(v) => rows(v.view(), |_, p| Ok(p.map(|c| c as f32)))?,
+        };
+        let triangles = self.faces.triangles()?;
+        Mesh::new(positions, triangles).map_err(|e| lumen_pipeline::message(&e))
+    }
 }
 
 fn dtype_name(array: &Bound<'_, PyUntypedArray>) -> String {
     array.dtype().str().map(|s| s.to_string()).unwrap_or_else(|_| "this dtype".into())
-}
-
-/// A mesh from `(vertices, faces)` arrays, checked as every reader's meshes are.
-pub fn mesh_from_arrays(
-    py: Python<'_>,
-    vertices: &Bound<'_, PyUntypedArray>,
-    faces: &Bound<'_, PyUntypedArray>,
-) -> PyResult<Mesh> {
-    let built = positions(vertices).and_then(|p| {
-        let t = triangles(faces)?;
-        Mesh::new(p, t).map_err(|e| lumen_pipeline::message(&e))
-    });
-    built.map_err(|m| mesh_error(py, m))
 }
 
 /// A mesh as `(vertices, faces)`: float32 `(n, 3)` and uint32 `(m, 3)`.

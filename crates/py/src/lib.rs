@@ -18,7 +18,7 @@ use numpy::PyUntypedArray;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use arrays::{mesh_from_arrays, mesh_to_arrays, tree_from_dict, tree_to_dict};
+use arrays::{mesh_to_arrays, tree_from_dict, tree_to_dict, Borrowed};
 use errors::{detached, mesh_error, PyErrLater};
 
 /// The message `lumen` prints for a file: `reading PATH: ...`.
@@ -80,9 +80,12 @@ fn extract_arrays<'py>(
     if o.volume.any() {
         return Err(mesh_error(py, "label, iso, frame and smooth are for volume files".into()));
     }
-    let mesh = mesh_from_arrays(py, vertices, faces)?;
+    let borrowed = Borrowed::new(vertices, faces).map_err(|m| mesh_error(py, m))?;
+    let views = borrowed.views();
+    // The arrays are read, converted and extracted without the GIL, on the pool asked for.
     let done = detached(py, move || {
         threads::run(o.threads, || -> Result<Done, PyErrLater> {
+            let mesh = views.mesh().map_err(PyErrLater::Input)?;
             let input = InputCounts {
                 vertices: mesh.vertex_count(),
                 triangles: mesh.face_count(),
@@ -132,8 +135,12 @@ fn check_arrays(
     vertices: &Bound<'_, PyUntypedArray>,
     faces: &Bound<'_, PyUntypedArray>,
 ) -> PyResult<String> {
-    let mesh = mesh_from_arrays(py, vertices, faces)?;
-    detached(py, move || Ok(CheckReport::of(&mesh)?.to_json(None).to_string()))
+    let borrowed = Borrowed::new(vertices, faces).map_err(|m| mesh_error(py, m))?;
+    let views = borrowed.views();
+    detached(py, move || {
+        let mesh = views.mesh().map_err(PyErrLater::Input)?;
+        Ok(CheckReport::of(&mesh)?.to_json(None).to_string())
+    })
 }
 
 /// Writes a centerline (the dict `extract_*` returned, with `branch_parents`) to `path`,
