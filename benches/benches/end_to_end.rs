@@ -12,8 +12,7 @@ fn run(path: &std::path::Path, out: &std::path::Path, method: Method) {
     let topology = Topology::build(&mesh).unwrap();
     let options = Options { method, ..Options::default() };
     let centerline = extract_with_topology(&mesh, &topology, &options).unwrap();
-    let input =
-        InputCounts { vertices: mesh.vertex_count(), triangles: mesh.face_count(), frame: None };
+    let input = InputCounts::of(&mesh, None);
     write_centerline(out, &centerline, &input).unwrap();
 }
 

@@ -47,11 +47,7 @@ pub fn measure(path: &Path, runs: usize, markdown: bool) -> Result<()> {
         let t2 = Instant::now();
         let centerline = extract_with_topology(&mesh, &topology, &Options::default())?;
         let t3 = Instant::now();
-        let input = InputCounts {
-            vertices: mesh.vertex_count(),
-            triangles: mesh.face_count(),
-            frame: None,
-        };
+        let input = InputCounts::of(&mesh, None);
         write_centerline(&out, &centerline, &input)?;
         let t4 = Instant::now();
         let paper_options = Options { method: Method::Paper, ..Options::default() };

@@ -22,6 +22,11 @@ impl Method {
             Method::Planar => "planar",
         }
     }
+
+    /// The method named `name` (as [`Method::name`] spells it).
+    pub fn from_name(name: &str) -> Option<Self> {
+        [Method::Planar, Method::Paper].into_iter().find(|m| m.name() == name)
+    }
 }
 
 impl fmt::Display for Method {

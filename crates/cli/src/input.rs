@@ -40,19 +40,11 @@ pub struct VolumeArgs {
 pub struct SideArg(pub Side);
 
 fn parse_side(s: &str) -> Result<SideArg, String> {
-    match s {
-        "below" => Ok(SideArg(Side::Below)),
-        "above" => Ok(SideArg(Side::Above)),
-        other => Err(format!("`{other}`: below or above")),
-    }
+    Side::from_name(s).map(SideArg).ok_or_else(|| format!("`{s}`: below or above"))
 }
 
 fn parse_frame(s: &str) -> Result<Frame, String> {
-    match s.to_ascii_lowercase().as_str() {
-        "ras" => Ok(Frame::Ras),
-        "lps" => Ok(Frame::Lps),
-        other => Err(format!("`{other}`: ras or lps")),
-    }
+    Frame::from_name(s).ok_or_else(|| format!("`{}`: ras or lps", s.to_ascii_lowercase()))
 }
 
 impl VolumeArgs {

@@ -383,21 +383,15 @@ fn list_shares_cover_every_input_exactly_once() {
     let list = dir.join("cohort.txt");
     let lines: Vec<String> = names.iter().map(|p| p.display().to_string()).collect();
     std::fs::write(&list, format!("# seven copies\n\n{}\n", lines.join("\n"))).unwrap();
+    let share = |part: usize, out_dir: &Path| {
+        let (list, part, out_dir) = (list.to_str().unwrap(), part.to_string(), out_dir.to_str());
+        let args = ["extract", "--list", list, "--num-parts", "3", "--part-id", &part];
+        lumen(&[&args[..], &["--out-dir", out_dir.unwrap(), "--json"]].concat())
+    };
     let mut seen = Vec::new();
     for part in 0..3 {
         let out_dir = scratch(&format!("shares-out-{part}"));
-        let out = lumen(&[
-            "extract",
-            "--list",
-            list.to_str().unwrap(),
-            "--num-parts",
-            "3",
-            "--part-id",
-            &part.to_string(),
-            "--out-dir",
-            out_dir.to_str().unwrap(),
-            "--json",
-        ]);
+        let out = share(part, &out_dir);
         assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
         let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
         let rows = json["results"].as_array().unwrap();
@@ -406,17 +400,7 @@ fn list_shares_cover_every_input_exactly_once() {
         seen.extend(rows.iter().map(|r| r["input"].as_str().unwrap().to_string()));
     }
     assert_eq!(seen, lines, "every listed input once, in order");
-    let out = lumen(&[
-        "extract",
-        "--list",
-        list.to_str().unwrap(),
-        "--num-parts",
-        "3",
-        "--part-id",
-        "3",
-        "--out-dir",
-        scratch("shares-bad").to_str().unwrap(),
-    ]);
+    let out = share(3, &scratch("shares-bad"));
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("--part-id 3"));
     let missing = lumen(&["extract", "--list", "/nonexistent/list.txt", "--out-dir", "/tmp/x"]);

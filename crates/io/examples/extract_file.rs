@@ -13,8 +13,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     };
     let mesh = read_mesh(&mesh_path)?;
     let tree = extract_tree(&mesh, &Options::default())?;
-    let input =
-        InputCounts { vertices: mesh.vertex_count(), triangles: mesh.face_count(), frame: None };
+    let input = InputCounts::of(&mesh, None);
     write_tree(&out, &tree, &input)?;
     println!("{} branches, {:.3} long -> {}", tree.len(), tree.length(), out.display());
     Ok(())

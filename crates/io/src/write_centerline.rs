@@ -82,6 +82,13 @@ pub struct InputCounts {
     pub frame: Option<&'static str>,
 }
 
+impl InputCounts {
+    /// The counts of `mesh`, whose coordinates are in `frame` (`"RAS"`, `"LPS"` or `None`).
+    pub fn of(mesh: &lumen_mesh::Mesh, frame: Option<&'static str>) -> Self {
+        Self { vertices: mesh.vertex_count(), triangles: mesh.face_count(), frame }
+    }
+}
+
 /// Writes a centerline to `path` atomically, in the format its extension names.
 pub fn write_centerline(path: &Path, cl: &Centerline, input: &InputCounts) -> Result<(), IoError> {
     write_tree(path, &CenterlineTree::single(cl.clone()), input)

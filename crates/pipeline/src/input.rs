@@ -65,11 +65,7 @@ pub fn read_input(path: &Path, options: &VolumeOptions) -> Result<Input, Pipelin
             return Err(PipelineError::VolumeOptionsOnMesh { path: path.into() });
         }
         let mesh = lumen_io::read_mesh(path)?;
-        let frame = lumen_io::declared_frame(path).and_then(|f| match f {
-            "RAS" => Some(Frame::Ras),
-            "LPS" => Some(Frame::Lps),
-            _ => None,
-        });
+        let frame = lumen_io::declared_frame(path).and_then(Frame::from_name);
         return Ok(Input { mesh, frame });
     }
     let gib = options.max_volume_gib;

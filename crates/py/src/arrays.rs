@@ -235,10 +235,8 @@ pub fn tree_from_dict(d: &Bound<'_, PyDict>) -> PyResult<CenterlineTree> {
     let arc_length = column("arc_length")?;
     let starts: Vec<usize> = get("starts")?.extract()?;
     let parents: Vec<i64> = get("branch_parents")?.extract()?;
-    let method = match get("method")?.extract::<String>()?.as_str() {
-        "paper" => Method::Paper,
-        _ => Method::Planar,
-    };
+    // An empty tree's method is "none": any method will do for no branches.
+    let method = Method::from_name(&get("method")?.extract::<String>()?).unwrap_or(Method::Planar);
     let n = points.len();
     let lengths =
         [tangents.len(), radii.len(), section_radii.len(), section_areas.len(), arc_length.len()];

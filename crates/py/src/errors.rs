@@ -67,9 +67,3 @@ impl From<lumen_io::IoError> for PyErrLater {
         Self::Input(lumen_pipeline::message(&e))
     }
 }
-
-impl From<lumen_mesh::MeshError> for PyErrLater {
-    fn from(e: lumen_mesh::MeshError) -> Self {
-        Self::Input(lumen_pipeline::message(&e))
-    }
-}

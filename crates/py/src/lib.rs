@@ -14,6 +14,7 @@ use std::path::PathBuf;
 
 use lumen_io::{summary, write_tree, InputCounts};
 use lumen_pipeline::{extract, read_input, CheckReport, Extraction};
+use lumen_volume::Frame;
 use numpy::PyUntypedArray;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -54,11 +55,7 @@ fn extract_path<'py>(
     let done = detached(py, move || {
         threads::run(o.threads, || -> Result<Done, PyErrLater> {
             let read = read_input(&path, &o.volume).map_err(|e| about("reading", &path, &e))?;
-            let input = InputCounts {
-                vertices: read.mesh.vertex_count(),
-                triangles: read.mesh.face_count(),
-                frame: read.frame.map(|f| f.name()),
-            };
+            let input = InputCounts::of(&read.mesh, read.frame.map(|f| f.name()));
             let extraction =
                 extract(&read.mesh, &o.extract).map_err(|e| about("extracting", &path, &e))?;
             Ok(Done { extraction, input })
@@ -86,11 +83,7 @@ fn extract_arrays<'py>(
     let done = detached(py, move || {
         threads::run(o.threads, || -> Result<Done, PyErrLater> {
             let mesh = views.mesh().map_err(PyErrLater::Input)?;
-            let input = InputCounts {
-                vertices: mesh.vertex_count(),
-                triangles: mesh.face_count(),
-                frame: None,
-            };
+            let input = InputCounts::of(&mesh, None);
             Ok(Done { extraction: extract(&mesh, &o.extract)?, input })
         })
         .map_err(PyErrLater::Input)?
@@ -156,11 +149,12 @@ fn write_centerline(
     frame: Option<String>,
 ) -> PyResult<()> {
     let tree = tree_from_dict(data)?;
-    let frame = match frame.as_deref().map(str::to_ascii_uppercase).as_deref() {
+    let frame = match frame {
         None => None,
-        Some("RAS") => Some("RAS"),
-        Some("LPS") => Some("LPS"),
-        Some(other) => return Err(mesh_error(py, format!("frame `{other}`: RAS or LPS"))),
+        Some(f) => match Frame::from_name(&f) {
+            Some(f) => Some(f.name()),
+            None => return Err(mesh_error(py, format!("frame `{f}`: RAS or LPS"))),
+        },
     };
     let input = InputCounts { vertices, triangles, frame };
     detached(py, move || Ok(write_tree(&path, &tree, &input)?))

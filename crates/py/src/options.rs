@@ -21,12 +21,10 @@ pub fn from_dict(py: Python<'_>, d: &Bound<'_, PyDict>) -> PyResult<CallOptions>
     let bad = |name: &str, why: &str| mesh_error(py, format!("{name}: {why}"));
     let get = |key: &str| d.get_item(key).ok().flatten().filter(|v| !v.is_none());
     let flag = |key: &str| -> PyResult<bool> { get(key).map_or(Ok(false), |v| v.is_truthy()) };
-    let method = match get("method").map(|m| m.extract::<String>()).transpose()?.as_deref() {
-        None | Some("planar") => Method::Planar,
-        Some("paper") => Method::Paper,
-        Some(other) => {
-            return Err(bad("method", &format!("`{other}` is not a method (planar, paper)")))
-        }
+    let method = match get("method").map(|m| m.extract::<String>()).transpose()? {
+        None => Method::Planar,
+        Some(name) => Method::from_name(&name)
+            .ok_or_else(|| bad("method", &format!("`{name}` is not a method (planar, paper)")))?,
     };
     let inlet = match get("inlet") {
         None => None,
@@ -40,16 +38,15 @@ pub fn from_dict(py: Python<'_>, d: &Bound<'_, PyDict>) -> PyResult<CallOptions>
     };
     let frame = match get("frame").map(|f| f.extract::<String>()).transpose()? {
         None => None,
-        Some(f) => match f.to_ascii_lowercase().as_str() {
-            "ras" => Some(Frame::Ras),
-            "lps" => Some(Frame::Lps),
-            _ => return Err(bad("frame", &format!("`{f}`: ras or lps"))),
-        },
+        Some(f) => {
+            Some(Frame::from_name(&f).ok_or_else(|| bad("frame", &format!("`{f}`: ras or lps")))?)
+        }
     };
-    let inside = match get("inside").map(|f| f.extract::<String>()).transpose()?.as_deref() {
-        None | Some("below") => Side::Below,
-        Some("above") => Side::Above,
-        Some(other) => return Err(bad("inside", &format!("`{other}`: below or above"))),
+    let inside = match get("inside").map(|f| f.extract::<String>()).transpose()? {
+        None => Side::Below,
+        Some(s) => {
+            Side::from_name(&s).ok_or_else(|| bad("inside", &format!("`{s}`: below or above")))?
+        }
     };
     let label = get("label").map(|l| l.str().map(|s| s.to_string())).transpose()?;
     let threads = get("threads").map(|t| t.extract::<usize>()).transpose()?;

@@ -29,7 +29,6 @@ mod view;
 
 pub use branches::Branches;
 pub use centerline_file::read_branches;
-pub use decimate::decimate;
 pub use error::RenderError;
 pub use figure::{figure_png, figure_svg, Style};
 pub use html::{view_html, HtmlStyle, HtmlView, DISPLAY_TRIANGLES};

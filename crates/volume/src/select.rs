@@ -33,6 +33,17 @@ pub enum Side {
     Above,
 }
 
+impl Side {
+    /// `below` or `above`.
+    pub fn from_name(name: &str) -> Option<Self> {
+        match name {
+            "below" => Some(Side::Below),
+            "above" => Some(Side::Above),
+            _ => None,
+        }
+    }
+}
+
 /// The tubular classes of TotalSegmentator v2's `total` task and their label values
 /// (`totalsegmentator/map_to_binary.py`, `class_map["total"]`).
 pub const TOTALSEGMENTATOR: [(&str, u64); 22] = [

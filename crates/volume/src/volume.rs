@@ -20,6 +20,11 @@ impl Frame {
             Frame::Lps => "LPS",
         }
     }
+
+    /// The frame named `name`, in any case (`ras`, `LPS`, ...).
+    pub fn from_name(name: &str) -> Option<Self> {
+        [Frame::Ras, Frame::Lps].into_iter().find(|f| f.name().eq_ignore_ascii_case(name))
+    }
 }
 
 /// How one voxel value is stored.

@@ -9,7 +9,7 @@ use lumen_io::CenterlineFormat;
 use lumen_pipeline::is_input;
 use rayon::prelude::*;
 
-use crate::cmd::extract::{default_output, extract_file, Args, Report};
+use crate::cmd::extract::{extract_file, Args, Report};
 use crate::exit::BadInput;
 
 /// Extracts every input into `dir`; an error only for bad arguments or if any input failed.
@@ -38,7 +38,7 @@ pub fn run(args: &Args, dir: &Path) -> Result<()> {
     // Two inputs with one name would overwrite each other's centerline.
     let mut seen: HashMap<PathBuf, &Path> = HashMap::new();
     let outputs: Vec<PathBuf> =
-        inputs.iter().map(|m| dir.join(default_output(m, &format))).collect();
+        inputs.iter().map(|m| dir.join(lumen_pipeline::output_name(m, &format))).collect();
     for (input, output) in inputs.iter().zip(&outputs) {
         if let Some(other) = seen.insert(output.clone(), input) {
             return Err(BadInput(format!(

@@ -123,11 +123,7 @@ fn parse_inlet(s: &str) -> Result<Inlet, String> {
 }
 
 pub fn parse_method(s: &str) -> Result<Method, String> {
-    match s {
-        "paper" => Ok(Method::Paper),
-        "planar" => Ok(Method::Planar),
-        other => Err(format!("unknown method `{other}` (known: planar, paper)")),
-    }
+    Method::from_name(s).ok_or_else(|| format!("unknown method `{s}` (known: planar, paper)"))
 }
 
 /// One input to its centerline (a batch, with --out-dir, is `batch::run`).
@@ -146,7 +142,7 @@ pub fn run(args: Args) -> Result<()> {
         ))
         .into());
     }
-    let output = args.output.clone().unwrap_or_else(|| default_output(mesh, "csv"));
+    let output = args.output.clone().unwrap_or_else(|| lumen_pipeline::output_name(mesh, "csv"));
     let report = extract_file(&args, mesh, &output)?;
     if !args.quiet {
         for note in &report.notes {
@@ -236,11 +232,7 @@ pub fn extract_file(args: &Args, mesh_path: &Path, output: &Path) -> Result<Repo
     let start = Instant::now();
     let progress = Progress::start(format!("reading {}", mesh_path.display()), quiet);
     let read = read_input(mesh_path, &args.volume)?;
-    let input = InputCounts {
-        vertices: read.mesh.vertex_count(),
-        triangles: read.mesh.face_count(),
-        frame: read.frame.map(|f| f.name()),
-    };
+    let input = InputCounts::of(&read.mesh, read.frame.map(|f| f.name()));
     let done = extract_with(&read.mesh, &args.options(), &mut |stage| match stage {
         Stage::Repairing => progress.stage(format!("repairing {}", mesh_path.display())),
         Stage::Extracting(n) => {
@@ -268,11 +260,6 @@ pub fn extract_file(args: &Args, mesh_path: &Path, output: &Path) -> Result<Repo
         std::mem::forget((read, done.scratch));
     }
     Ok(report)
-}
-
-/// `NAME_centerline.EXT` for mesh `NAME.ply`, in the current directory.
-pub fn default_output(mesh: &Path, ext: &str) -> PathBuf {
-    lumen_pipeline::output_name(mesh, ext)
 }
 
 /// Refuses an output path that is an input file.
