@@ -38,7 +38,7 @@ pub fn mesh_from(data: &[u8]) -> Option<Mesh> {
                 _ => {}
             }
         }
-        Some(Mesh { positions, triangles })
+        Some(Mesh { positions: positions.into(), triangles: triangles.into() })
     } else {
         let (&n, rest) = rest.split_first()?;
         let n = 3 + u32::from(n % 61);

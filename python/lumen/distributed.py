@@ -6,8 +6,9 @@
 
 Each task runs lumen on one thread (``threads=1``: the scheduler gives each worker its own
 core), failures of the input come back as rows, not exceptions, and a task lost with its
-worker is run again (``retries``); the output of a finished task is kept, so nothing is
-written twice.
+worker is run again (Dask's scheduler does it up to ``distributed.scheduler.allowed-failures``
+times, 3 by default; Ray up to ``retries`` times; on Dask ``retries`` also reruns a task that
+raised, say for memory); the output of a finished task is kept, so nothing is written twice.
 """
 
 from __future__ import annotations

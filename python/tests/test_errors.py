@@ -23,6 +23,9 @@ def test_a_face_out_of_range_names_the_face(helix):
     negative[45, 0] = -1
     with pytest.raises(lumen.MeshError, match="face 45 refers to vertex -1"):
         lumen.extract((v, negative))
+    # int32 faces are read in place, and checked there.
+    with pytest.raises(lumen.MeshError, match="face 45 refers to vertex -1"):
+        lumen.extract((v, negative.astype(np.int32)))
 
 
 def test_bad_arrays_and_files(helix, tmp_path):

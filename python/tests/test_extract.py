@@ -63,6 +63,33 @@ def test_non_contiguous_views_are_read_in_place(helix, cli_csv):
     same_as_cli(lumen.extract((big_endian, f)), cli_csv)
 
 
+def test_arrays_in_lumens_layout_are_not_copied(helix, cli_csv):
+    v, f, _, _ = helix
+    assert v.dtype == np.float32 and f.dtype == np.uint32
+
+    def addresses(vertices, faces):
+        # Through the same normalisation as lumen.extract.
+        return lumen._lumen._mesh_addresses_for_test(*lumen._input.as_input((vertices, faces)))
+
+    def address(a):
+        return a.__array_interface__["data"][0]
+
+    assert addresses(v, f) == (address(v), address(f))
+    i32 = f.astype(np.int32)
+    assert addresses(v, i32) == (address(v), address(i32))
+    # Other dtypes and layouts are converted: not the caller's memory.
+    i64 = f.astype(np.int64)
+    assert addresses(v, i64)[1] != address(i64)
+    f64 = v.astype(np.float64)
+    assert addresses(f64, f)[0] != address(f64)
+    wide = np.zeros((len(v), 6), dtype=np.float32)
+    wide[:, ::2] = v
+    assert addresses(wide[:, ::2], f)[0] != address(wide)
+    # Read in place or converted, the centerline is the CLI's.
+    same_as_cli(lumen.extract((v, i32)), cli_csv)
+    same_as_cli(lumen.extract((wide[:, ::2], f)), cli_csv)
+
+
 def test_small_integer_dtypes():
     # A tetrahedron: small enough for every integer dtype.
     v = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1]], dtype=np.float32)

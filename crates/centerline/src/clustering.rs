@@ -155,7 +155,7 @@ mod tests {
     fn exact_linkage_agrees_with_the_loop_shortcut_on_far_apart_loops() {
         let mut positions = ring(12, 0.0, 1.0);
         positions.extend(ring(8, 5.0, 2.0));
-        let mesh = Mesh { positions, triangles: vec![] };
+        let mesh = Mesh { positions: positions.into(), triangles: Default::default() };
         let loops = Csr::from_parts(vec![0, 12, 20], (0..20).map(VertexId).collect());
         assert!(loops_are_the_clusters(&mesh, &loops));
         let (mut a, mut b) = single_linkage_two_clusters(&mesh, loops.values());
@@ -208,7 +208,7 @@ mod tests {
             p[0] += 0.05 * (i * i % 7) as f32;
             p[1] += 0.03 * (i * 5 % 11) as f32;
         }
-        let mesh = Mesh { positions, triangles: vec![] };
+        let mesh = Mesh { positions: positions.into(), triangles: Default::default() };
         let loops = Csr::from_parts(vec![0, 4, 8], (0..8).map(VertexId).collect());
         assert!(!loops_are_the_clusters(&mesh, &loops));
         let ends = end_sections(&mesh, &loops, false);
@@ -236,7 +236,7 @@ mod tests {
                     [next() * 3.0 + shift, next() * 3.0, next() * 3.0]
                 })
                 .collect();
-            let mesh = Mesh { positions, triangles: vec![] };
+            let mesh = Mesh { positions: positions.into(), triangles: Default::default() };
             let vs: Vec<VertexId> = (0..n).map(VertexId).collect();
             let (mut a, mut b) = single_linkage_two_clusters(&mesh, &vs);
             a.sort();

@@ -50,7 +50,7 @@ pub(crate) fn without(mesh: &Mesh, fins: &[FaceId]) -> Result<Mesh, CenterlineEr
         .filter(|&f| fins.binary_search(&FaceId(f as u32)).is_err())
         .map(|f| mesh.triangles[f])
         .collect();
-    Ok(Mesh::new(mesh.positions.clone(), triangles)?)
+    Ok(Mesh::new(mesh.positions.to_vec(), triangles)?)
 }
 
 /// A boundary loop as simple cycles: a walk through a bowtie vertex (two holes meeting at a
@@ -89,8 +89,8 @@ pub(crate) fn filled(
     loops: &Csr<VertexId>,
     which: &[usize],
 ) -> Result<Mesh, CenterlineError> {
-    let mut positions = mesh.positions.clone();
-    let mut triangles = mesh.triangles.clone();
+    let mut positions = mesh.positions.to_vec();
+    let mut triangles = mesh.triangles.to_vec();
     for cycle in which.iter().flat_map(|&l| cycles(loops.group(l))) {
         let n = cycle.len();
         let c = cycle.iter().map(|&v| at(mesh, v)).sum::<DVec3>() / n as f64;
@@ -191,7 +191,7 @@ mod tests {
     #[test]
     fn a_dropped_face_is_a_hole_and_is_filled_as_its_neighbours_are_wound() {
         let mut mesh = cylinder(40, 48, 0.1);
-        mesh.triangles.remove(48 * 2 * 20);
+        mesh.triangles.to_mut().remove(48 * 2 * 20);
         let topology = Topology::build(&mesh).unwrap();
         let loops = topology.boundary_loops();
         let hole: Vec<usize> = (0..loops.len()).filter(|&l| loops.group(l).len() == 3).collect();

@@ -80,8 +80,8 @@ fn two_components_are_reported() {
     let a = structured_helix(&HelixParams { triangles: 2_000, ..paper_helix() }).unwrap().mesh;
     let mut mesh = a.clone();
     let n = a.vertex_count() as u32;
-    mesh.positions.extend(a.positions.iter().map(|p| [p[0] + 100.0, p[1], p[2]]));
-    mesh.triangles.extend(a.triangles.iter().map(|t| t.map(|v| v + n)));
+    mesh.positions.to_mut().extend(a.positions.iter().map(|p| [p[0] + 100.0, p[1], p[2]]));
+    mesh.triangles.to_mut().extend(a.triangles.iter().map(|t| t.map(|v| v + n)));
     let err = extract(&mesh, &paper()).unwrap_err();
     assert_eq!(
         err,

@@ -172,7 +172,7 @@ fn centerline_is_invariant_under_similarity_and_renumbering() {
     let m = triangles.len();
     triangles = (0..m).map(|f| triangles[f * 3_001 % m]).collect();
     assert!(gcd(3_001, m as u64) == 1);
-    let cl = default_centerline(&Mesh { positions, triangles });
+    let cl = default_centerline(&Mesh { positions: positions.into(), triangles: triangles.into() });
     assert_eq!(cl.len(), base.len());
     for (p, q) in base.points.iter().zip(&cl.points) {
         let e = v(*p).distance(v(*q));

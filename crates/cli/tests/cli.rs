@@ -189,10 +189,10 @@ fn each_piece_gets_its_own_centerline_and_tiny_ones_are_counted() {
         assert!(out.status.success());
     }
     let (a, b) = (lumen_io::read_mesh(&small).unwrap(), lumen_io::read_mesh(&big).unwrap());
-    let mut positions = a.positions.clone();
+    let mut positions = a.positions.to_vec();
     positions.extend(b.positions.iter().map(|p| [p[0] + 200.0, p[1], p[2]]));
     let offset = a.vertex_count() as u32;
-    let mut triangles = a.triangles.clone();
+    let mut triangles = a.triangles.to_vec();
     triangles.extend(b.triangles.iter().map(|t| t.map(|v| v + offset)));
     let stray = positions.len() as u32;
     positions.extend([[-500.0, 0.0, 0.0], [-499.0, 0.0, 0.0], [-500.0, 1.0, 0.0]]);

@@ -88,7 +88,7 @@ fn single_triangle_is_not_a_tube() {
 fn isolated_vertices_are_ignored_and_reported() {
     let mut mesh = tube();
     let base = extract(&mesh, &Options::default()).unwrap();
-    mesh.positions.extend([[1e3, 0.0, 0.0], [0.0, -1e3, 5.0]]);
+    mesh.positions.to_mut().extend([[1e3, 0.0, 0.0], [0.0, -1e3, 5.0]]);
     let cl = extract(&mesh, &Options::default()).unwrap();
     assert!(max_gap(&base, &cl) < 1e-9);
     let d = Diagnosis::of(&mesh, &Topology::build(&mesh).unwrap());
@@ -101,9 +101,9 @@ fn zero_area_and_duplicated_triangles_are_found_and_repaired() {
     let clean = extract(&mesh, &Options::default()).unwrap();
     let (n, f) = (mesh.vertex_count() as u32, mesh.face_count());
     // A repeated index, a face on three collinear new vertices, and two repeats of face 7.
-    mesh.positions.extend([[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [2.0, 0.0, 0.0]]);
+    mesh.positions.to_mut().extend([[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [2.0, 0.0, 0.0]]);
     let seventh = mesh.triangles[7];
-    mesh.triangles.extend([
+    mesh.triangles.to_mut().extend([
         [0, 0, 1],
         [n, n + 1, n + 2],
         seventh,
@@ -133,10 +133,10 @@ fn zero_area_face_closing_a_t_junction_is_listed_but_kept() {
     let f = mesh.face_count() / 2;
     let [a, b, c] = mesh.triangles[f];
     let (pa, pb) = (mesh.positions[a as usize], mesh.positions[b as usize]);
-    mesh.positions.push([0, 1, 2].map(|k| 0.5 * (pa[k] + pb[k])));
+    mesh.positions.to_mut().push([0, 1, 2].map(|k| 0.5 * (pa[k] + pb[k])));
     let m = mesh.vertex_count() as u32 - 1;
     mesh.triangles[f] = [a, m, c];
-    mesh.triangles.extend([[m, b, c], [b, m, a]]);
+    mesh.triangles.to_mut().extend([[m, b, c], [b, m, a]]);
     let d = Diagnosis::of(&mesh, &Topology::build(&mesh).unwrap());
     assert_eq!(d.zero_area_faces.len(), 1);
     let (fixed, report) = repair(&mesh, &RepairOptions::default()).unwrap();
@@ -151,9 +151,9 @@ fn non_manifold_edge_is_listed_by_its_vertex_pair() {
     let mut mesh = tube();
     // A fin: a third face on an inner edge, of a face halfway along.
     let [a, b, _] = mesh.triangles[mesh.face_count() / 2];
-    mesh.positions.push([100.0, 100.0, 100.0]);
+    mesh.positions.to_mut().push([100.0, 100.0, 100.0]);
     let tip = mesh.vertex_count() as u32 - 1;
-    mesh.triangles.push([b, a, tip]);
+    mesh.triangles.to_mut().push([b, a, tip]);
     let d = Diagnosis::of(&mesh, &Topology::build(&mesh).unwrap());
     assert_eq!(d.non_manifold_edges.len(), 1);
     let pair = d.non_manifold_edges[0];
@@ -168,7 +168,7 @@ fn non_manifold_edge_is_listed_by_its_vertex_pair() {
     let mut doubled = tube();
     let base = extract(&doubled, &Options::default()).unwrap();
     let f = doubled.triangles[doubled.face_count() / 2];
-    doubled.triangles.push(f);
+    doubled.triangles.to_mut().push(f);
     let d = Diagnosis::of(&doubled, &Topology::build(&doubled).unwrap());
     assert_eq!(d.non_manifold_edges.len(), 3);
     let cl = extract(&doubled, &Options::default()).unwrap();
@@ -245,10 +245,10 @@ fn needle_triangles_keep_it_centred() {
         let (pa, pb) = (mesh.positions[a as usize], mesh.positions[b as usize]);
         let pc = mesh.positions[c as usize];
         let q = [0, 1, 2].map(|k| pa[k] * 0.998 + pb[k] * 0.001 + pc[k] * 0.001);
-        mesh.positions.push(q);
+        mesh.positions.to_mut().push(q);
         let m = mesh.vertex_count() as u32 - 1;
         mesh.triangles[f] = [a, b, m];
-        mesh.triangles.extend([[b, c, m], [c, a, m]]);
+        mesh.triangles.to_mut().extend([[b, c, m], [c, a, m]]);
     }
     // Off the needle-free centerline (as a polyline: the stations move along it).
     let cl = extract(&mesh, &Options::default()).unwrap();
@@ -311,9 +311,9 @@ fn check_lists_problems_and_exits_3_and_repair_makes_it_extractable() {
     let seventh = mesh.triangles[7];
     // The copy is the repeat: face `copy`, after every face of the tube.
     let copy = mesh.face_count();
-    mesh.triangles.push(seventh);
+    mesh.triangles.to_mut().push(seventh);
     let isolated = mesh.vertex_count();
-    mesh.positions.push([0.0, 0.0, 0.0]);
+    mesh.positions.to_mut().push([0.0, 0.0, 0.0]);
     let path = write("dup.ply", &mesh);
     let out = lumen(&["check", path.to_str().unwrap()]);
     assert_eq!(out.status.code(), Some(3));
@@ -334,9 +334,10 @@ fn check_lists_problems_and_exits_3_and_repair_makes_it_extractable() {
 fn check_json_names_each_problem_and_its_elements() {
     let mut mesh = tube();
     let copy = mesh.face_count();
-    mesh.triangles.push(mesh.triangles[7]);
+    let seventh = mesh.triangles[7];
+    mesh.triangles.to_mut().push(seventh);
     let isolated = mesh.vertex_count();
-    mesh.positions.push([0.0, 0.0, 0.0]);
+    mesh.positions.to_mut().push([0.0, 0.0, 0.0]);
     let out = lumen(&["check", write("dup_json.ply", &mesh).to_str().unwrap(), "--json"]);
     assert_eq!(out.status.code(), Some(3), "{}", stderr(&out));
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
@@ -371,7 +372,7 @@ fn check_json_names_each_problem_and_its_elements() {
 /// in pieces until welded.
 fn seam_split(mesh: &Mesh) -> Mesh {
     let n = mesh.vertex_count() as u32;
-    let mut positions = mesh.positions.clone();
+    let mut positions = mesh.positions.to_vec();
     positions.extend(mesh.positions.iter().map(|p| p.map(|c| c + 1e-6)));
     let triangles = mesh
         .triangles
@@ -439,8 +440,8 @@ fn welding_joins_a_tube_cut_open_along_a_seam() {
 fn tiny_components_are_dropped_by_repair() {
     let mut mesh = tube();
     let n = mesh.vertex_count() as u32;
-    mesh.positions.extend([[500.0, 0.0, 0.0], [501.0, 0.0, 0.0], [500.0, 1.0, 0.0]]);
-    mesh.triangles.push([n, n + 1, n + 2]);
+    mesh.positions.to_mut().extend([[500.0, 0.0, 0.0], [501.0, 0.0, 0.0], [500.0, 1.0, 0.0]]);
+    mesh.triangles.to_mut().push([n, n + 1, n + 2]);
     assert!(matches!(
         extract(&mesh, &Options::default()),
         Err(CenterlineError::UnsupportedTopology { components: 2, .. })

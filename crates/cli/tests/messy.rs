@@ -68,11 +68,11 @@ fn params() -> ColonParams {
 }
 
 fn joined(meshes: &[Mesh]) -> Mesh {
-    let mut out = Mesh { positions: Vec::new(), triangles: Vec::new() };
+    let mut out = Mesh::default();
     for m in meshes {
         let base = out.positions.len() as u32;
-        out.positions.extend_from_slice(&m.positions);
-        out.triangles.extend(m.triangles.iter().map(|t| t.map(|v| v + base)));
+        out.positions.to_mut().extend_from_slice(&m.positions);
+        out.triangles.to_mut().extend(m.triangles.iter().map(|t| t.map(|v| v + base)));
     }
     out
 }
@@ -138,7 +138,7 @@ fn segment(tube: &Tube, from: f64, to: f64) -> Mesh {
             })
         })
         .collect();
-    Mesh { positions, triangles }
+    Mesh { positions: positions.into(), triangles }
 }
 
 #[test]
@@ -231,7 +231,7 @@ fn holes_and_fins_from_repairs_are_not_openings() {
             gone.push((gone[i] + 1..n).find(|&g| shares(&tube.mesh.triangles[g])).unwrap());
         }
         let mut k = 0;
-        holes.triangles.retain(|_| {
+        holes.triangles.to_mut().retain(|_| {
             k += 1;
             !gone.contains(&(k - 1))
         });
@@ -248,8 +248,10 @@ fn holes_and_fins_from_repairs_are_not_openings() {
         for i in 1..6 {
             let [a, b, c] = tube.mesh.triangles[i * n / 6 + 3];
             let [pa, pb, pc] = [a, b, c].map(|v| tube.mesh.positions[v as usize]);
-            fins.positions.push([0, 1, 2].map(|k| 0.5 * (pa[k] + pb[k]) + 0.3 * (pa[k] - pc[k])));
-            fins.triangles.push([a, b, fins.positions.len() as u32 - 1]);
+            fins.positions
+                .to_mut()
+                .push([0, 1, 2].map(|k| 0.5 * (pa[k] + pb[k]) + 0.3 * (pa[k] - pc[k])));
+            fins.triangles.to_mut().push([a, b, fins.positions.len() as u32 - 1]);
         }
         for (kind, mesh) in [("holes", holes), ("fins", fins)] {
             let (cl, stdout) = extract(&mesh, &format!("{kind}_{name}"), &[]);
@@ -292,10 +294,12 @@ fn the_inlet_is_numbered_with_the_fins_rims_counted() {
     for i in 1..4 {
         let [a, b, c] = tube.mesh.triangles[i * n / 4];
         let [pa, pb, pc] = [a, b, c].map(|v| tube.mesh.positions[v as usize]);
-        mesh.positions.push([0, 1, 2].map(|k| 0.5 * (pa[k] + pb[k]) + 0.3 * (pa[k] - pc[k])));
+        mesh.positions
+            .to_mut()
+            .push([0, 1, 2].map(|k| 0.5 * (pa[k] + pb[k]) + 0.3 * (pa[k] - pc[k])));
         fins.push([a, b, mesh.positions.len() as u32 - 1]);
     }
-    mesh.triangles.splice(0..0, fins);
+    mesh.triangles.to_mut().splice(0..0, fins);
     let topology = lumen_mesh::Topology::build(&mesh).unwrap();
     let sizes: Vec<usize> =
         (0..5).map(|l| topology.boundary_loops().group(l).len()).collect::<Vec<_>>();

@@ -61,7 +61,7 @@ impl Components {
         order
             .into_iter()
             .map(|c| Mesh {
-                positions: std::mem::take(&mut positions[c]),
+                positions: std::mem::take(&mut positions[c]).into(),
                 triangles: faces[c].iter().map(|t| t.map(|v| local[v as usize])).collect(),
             })
             .collect()

@@ -1,6 +1,7 @@
 //! Flat triangle-mesh buffers and their topology, built in parallel.
 //!
-//! lumen keeps a mesh as two flat buffers ([`Mesh`]: positions and triangles) and derives
+//! lumen keeps a mesh as two flat buffers ([`Mesh`]: positions and triangles; owned, or for
+//! one call the caller's own memory, [`Mesh::with_borrowed`]) and derives
 //! everything else once, in parallel, into a [`Topology`]: half-edges with twins, external
 //! (boundary) edges chained into boundary loops, and vertex adjacency; [`Components`] labels
 //! the connected components where they are needed.
@@ -29,6 +30,7 @@
 //! ```
 #![deny(missing_docs)]
 
+mod buffer;
 mod components;
 mod csr;
 mod diagnosis;
@@ -39,6 +41,7 @@ mod mesh;
 mod repair;
 mod topology;
 
+pub use buffer::Buffer;
 pub use components::Components;
 pub use csr::Csr;
 pub use diagnosis::{ComponentSummary, Diagnosis};

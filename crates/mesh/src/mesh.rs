@@ -1,26 +1,61 @@
 //! The triangle mesh as two flat buffers.
 
+use std::borrow::Cow;
+
 use rayon::prelude::*;
 
-use crate::{FaceId, MeshError, VertexId};
+use crate::{Buffer, FaceId, MeshError, VertexId};
 
 /// A triangle mesh: vertex positions and triangles as flat, u32-indexed buffers.
 ///
 /// The buffers are public so readers can fill them without copies; [`Mesh::new`] checks them.
+/// [`Mesh::with_borrowed`] reads the caller's buffers where they are.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Mesh {
     /// One `[x, y, z]` per vertex.
-    pub positions: Vec<[f32; 3]>,
+    pub positions: Buffer<[f32; 3]>,
     /// Three vertex indices per triangle.
-    pub triangles: Vec<[u32; 3]>,
+    pub triangles: Buffer<[u32; 3]>,
 }
 
 impl Mesh {
     /// Builds a mesh, checking that every index is in range and every coordinate finite.
     pub fn new(positions: Vec<[f32; 3]>, triangles: Vec<[u32; 3]>) -> Result<Self, MeshError> {
-        let mesh = Self { positions, triangles };
+        let mesh = Self { positions: positions.into(), triangles: triangles.into() };
         mesh.validate()?;
         Ok(mesh)
+    }
+
+    /// Runs `f` on the mesh of these buffers, checked as [`Mesh::new`] checks, reading
+    /// borrowed ones in place: the mesh lives only for the call, and what `f` copies out of
+    /// it (a clone, a repair) is owned.
+    ///
+    /// ```
+    /// use std::borrow::Cow;
+    /// use lumen_mesh::Mesh;
+    ///
+    /// let positions = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]];
+    /// let faces = vec![[0, 1, 2]];
+    /// let faces = Mesh::with_borrowed(Cow::Borrowed(&positions[..]), Cow::Owned(faces), |m| {
+    ///     assert!(m.positions.is_borrowed() && !m.triangles.is_borrowed());
+    ///     m.face_count()
+    /// })?;
+    /// assert_eq!(faces, 1);
+    /// # Ok::<(), lumen_mesh::MeshError>(())
+    /// ```
+    pub fn with_borrowed<R>(
+        positions: Cow<'_, [[f32; 3]]>,
+        triangles: Cow<'_, [[u32; 3]]>,
+        f: impl FnOnce(&Mesh) -> R,
+    ) -> Result<R, MeshError> {
+        // SAFETY: the mesh is a local, dropped before this returns (and so before the
+        // borrows end), and `f` sees it only through a shared reference, from which the
+        // buffers come out as slices bounded by that reference or as owned copies.
+        let mesh = unsafe {
+            Self { positions: Buffer::lend(positions), triangles: Buffer::lend(triangles) }
+        };
+        mesh.validate()?;
+        Ok(f(&mesh))
     }
 
     /// Checks the invariants [`Mesh::new`] promises: ids fit in u32, indices in range,

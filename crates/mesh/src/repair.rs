@@ -56,7 +56,8 @@ pub fn repair(mesh: &Mesh, options: &RepairOptions) -> Result<(Mesh, RepairRepor
     report.welded_vertices = welded;
     let welded_triangles: Vec<[u32; 3]> =
         mesh.triangles.iter().map(|t| t.map(|v| remap[v as usize])).collect();
-    let welded_mesh = Mesh { positions: mesh.positions.clone(), triangles: welded_triangles };
+    let welded_mesh =
+        Mesh { positions: mesh.positions.clone(), triangles: welded_triangles.into() };
     let mut keep: Vec<bool> =
         welded_mesh.triangles.iter().map(|&[a, b, c]| a != b && b != c && c != a).collect();
     report.degenerate_faces = keep.iter().filter(|&&k| !k).count();

@@ -184,7 +184,8 @@ proptest! {
 
 #[test]
 fn out_of_range_index_names_the_face() {
-    let mesh = Mesh { positions: vec![[0.0; 3]; 3], triangles: vec![[0, 1, 2], [0, 1, 7]] };
+    let mesh =
+        Mesh { positions: vec![[0.0; 3]; 3].into(), triangles: vec![[0, 1, 2], [0, 1, 7]].into() };
     let err = Topology::build(&mesh).unwrap_err();
     assert_eq!(err, lumen_mesh::MeshError::IndexOutOfRange { face: 1, vertex: 7, vertex_count: 3 });
 }
@@ -192,7 +193,10 @@ fn out_of_range_index_names_the_face() {
 #[test]
 fn three_faces_on_an_edge_are_reported_not_linked() {
     let positions = vec![[0.0; 3]; 5];
-    let mesh = Mesh { positions, triangles: vec![[0, 1, 2], [1, 0, 3], [0, 1, 4]] };
+    let mesh = Mesh {
+        positions: positions.into(),
+        triangles: vec![[0, 1, 2], [1, 0, 3], [0, 1, 4]].into(),
+    };
     let topo = Topology::build(&mesh).unwrap();
     assert_eq!(topo.non_manifold_edges(), &[[VertexId(0), VertexId(1)]]);
     assert_eq!(topo.twin(&mesh, HalfEdgeId(0)), HalfEdgeId::NONE);

@@ -1,7 +1,9 @@
 //! numpy arrays to lumen's buffers and back.
 
 use lumen_centerline::{Centerline, CenterlineTree, Junction, Method};
-use lumen_mesh::Mesh;
+use std::borrow::Cow;
+
+use lumen_mesh::{first_where, Mesh};
 use numpy::ndarray::{Array1, Array2, ArrayView2};
 use numpy::{
     IntoPyArray, PyArray2, PyArrayMethods, PyReadonlyArray2, PyUntypedArray, PyUntypedArrayMethods,
@@ -85,8 +87,22 @@ macro_rules! face_types {
         impl FaceView<'_> {
             /// Any integer dtype, any strides; an index that is negative or past u32 names
             /// its face (the range against the vertex count is [`Mesh::new`]'s check).
-            fn triangles(&self) -> Result<Vec<[u32; 3]>, String> {
-                match self { $(FaceView::$variant(v) => rows(v.view(), index_triple)),* }
+            /// uint32 and int32 in C order are read where they are.
+            fn triangles(&self) -> Result<Cow<'_, [[u32; 3]]>, String> {
+                match self {
+                    FaceView::U32(v) => if let Some(t) = in_place(v) {
+                        return Ok(Cow::Borrowed(t));
+                    },
+                    FaceView::I32(v) => if let Some(t) = in_place(v) {
+                        // Non-negative int32 is uint32 bit for bit.
+                        return match first_where(t, |t| t.iter().any(|&i| i < 0)) {
+                            Some(f) => Err(index_triple(f, t[f]).expect_err("negative")),
+                            None => Ok(Cow::Borrowed(bytemuck::cast_slice(t))),
+                        };
+                    },
+                    _ => {}
+                }
+                match self { $(FaceView::$variant(v) => rows(v.view(), index_triple).map(Cow::Owned)),* }
             }
         }
     };
@@ -143,16 +159,26 @@ impl<'py> Borrowed<'py> {
 }
 
 impl Views<'_> {
-    /// The mesh, checked as every reader's meshes are: one pass over each array, in
-    /// parallel on the current thread pool, converting as it copies.
-    pub fn mesh(&self) -> Result<Mesh, String> {
+    /// Runs `f` on the mesh of the arrays, checked as every reader's meshes are. An array
+    /// already in lumen's layout (float32 vertices, uint32 or int32 faces, C order, aligned)
+    /// is read where it is; any other is converted in one pass, in parallel on the current
+    /// thread pool.
+    pub fn with_mesh<R>(&self, f: impl FnOnce(&Mesh) -> R) -> Result<R, String> {
         let positions = match &self.vertices {
-            VertexView::F32(v) => rows(v.view(), |_, p| Ok(p))?,
-            VertexView::F64(v) => rows(v.view(), |_, p| Ok(p.map(|c| c as f32)))?,
+            VertexView::F32(v) => match in_place(v) {
+                Some(p) => Cow::Borrowed(p),
+                None => Cow::Owned(rows(v.view(), |_, p| Ok(p))?),
+            },
+            VertexView::F64(v) => Cow::Owned(rows(v.view(), |_, p| Ok(p.map(|c| c as f32)))?),
         };
         let triangles = self.faces.triangles()?;
-        Mesh::new(positions, triangles).map_err(|e| lumen_pipeline::message(&e))
+        Mesh::with_borrowed(positions, triangles, f).map_err(|e| lumen_pipeline::message(&e))
     }
+}
+
+/// The rows of an `(n, 3)` view in C order whose memory is aligned for `[T; 3]`, in place.
+fn in_place<'a, T: bytemuck::Pod>(view: &ArrayView2<'a, T>) -> Option<&'a [[T; 3]]> {
+    bytemuck::try_cast_slice(view.to_slice()?).ok()
 }
 
 fn dtype_name(array: &Bound<'_, PyUntypedArray>) -> String {
@@ -165,8 +191,8 @@ pub fn mesh_to_arrays<'py>(
     mesh: Mesh,
 ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
     let (nv, nf) = (mesh.positions.len(), mesh.triangles.len());
-    let flat_v: Vec<f32> = mesh.positions.into_iter().flatten().collect();
-    let flat_f: Vec<u32> = mesh.triangles.into_iter().flatten().collect();
+    let flat_v: Vec<f32> = mesh.positions.into_vec().into_iter().flatten().collect();
+    let flat_f: Vec<u32> = mesh.triangles.into_vec().into_iter().flatten().collect();
     let v = Array2::from_shape_vec((nv, 3), flat_v).expect("n by 3");
     let f = Array2::from_shape_vec((nf, 3), flat_f).expect("m by 3");
     Ok((v.into_pyarray(py).into_any(), f.into_pyarray(py).into_any()))

@@ -81,11 +81,13 @@ fn extract_arrays<'py>(
     let views = borrowed.views();
     // The arrays are read, converted and extracted without the GIL, on the pool asked for.
     let done = detached(py, move || {
-        threads::run(o.threads, || -> Result<Done, PyErrLater> {
-            let mesh = views.mesh().map_err(PyErrLater::Input)?;
-            let input = InputCounts::of(&mesh, None);
-            Ok(Done { extraction: extract(&mesh, &o.extract)?, input })
+        threads::run(o.threads, || {
+            views.with_mesh(|mesh| -> Result<Done, PyErrLater> {
+                let input = InputCounts::of(mesh, None);
+                Ok(Done { extraction: extract(mesh, &o.extract)?, input })
+            })
         })
+        .and_then(|r| r)
         .map_err(PyErrLater::Input)?
     })?;
     result(py, done)
@@ -131,8 +133,9 @@ fn check_arrays(
     let borrowed = Borrowed::new(vertices, faces).map_err(|m| mesh_error(py, m))?;
     let views = borrowed.views();
     detached(py, move || {
-        let mesh = views.mesh().map_err(PyErrLater::Input)?;
-        Ok(CheckReport::of(&mesh)?.to_json(None).to_string())
+        views
+            .with_mesh(|mesh| Ok(CheckReport::of(mesh)?.to_json(None).to_string()))
+            .map_err(PyErrLater::Input)?
     })
 }
 
@@ -226,6 +229,23 @@ fn _panic_for_test(py: Python<'_>) -> PyResult<()> {
     detached(py, || -> Result<(), PyErrLater> { panic!("a deliberate panic") })
 }
 
+/// Where the mesh lumen reads from these arrays keeps its positions and triangles: the
+/// arrays' own addresses when they are read in place.
+#[pyfunction]
+fn _mesh_addresses_for_test(
+    py: Python<'_>,
+    vertices: &Bound<'_, PyUntypedArray>,
+    faces: &Bound<'_, PyUntypedArray>,
+) -> PyResult<(usize, usize)> {
+    let borrowed = Borrowed::new(vertices, faces).map_err(|m| mesh_error(py, m))?;
+    let views = borrowed.views();
+    detached(py, move || {
+        views
+            .with_mesh(|m| (m.positions.as_ptr() as usize, m.triangles.as_ptr() as usize))
+            .map_err(PyErrLater::Input)
+    })
+}
+
 #[pymodule]
 fn _lumen(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
@@ -238,6 +258,7 @@ fn _lumen(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(synth, m)?)?;
     m.add_function(wrap_pyfunction!(set_num_threads, m)?)?;
     m.add_function(wrap_pyfunction!(output_name, m)?)?;
+    m.add_function(wrap_pyfunction!(_mesh_addresses_for_test, m)?)?;
     m.add_function(wrap_pyfunction!(_panic_for_test, m)?)?;
     Ok(())
 }

@@ -64,5 +64,5 @@ pub(crate) fn into_mesh(surface: Surface) -> Mesh {
     let mut triangles: Vec<[u32; 3]> =
         triangles.into_par_iter().map(|t| t.map(|v| new_id[v as usize])).collect();
     triangles.par_sort_by_key(|t| *t.iter().min().expect("three vertices"));
-    Mesh { positions, triangles }
+    Mesh { positions: positions.into(), triangles: triangles.into() }
 }

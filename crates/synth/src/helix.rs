@@ -178,7 +178,10 @@ pub fn structured_helix(params: &HelixParams) -> Result<Tube, SynthError> {
             triangles.push([v(i, j + 1), v(i + 1, j + 1), v(i + 1, j)]);
         }
     }
-    Ok(Tube { mesh: Mesh { positions, triangles }, truth: params.truth() })
+    Ok(Tube {
+        mesh: Mesh { positions: positions.into(), triangles: triangles.into() },
+        truth: params.truth(),
+    })
 }
 
 /// An irregular helical tube, triangulated like a CT segmentation: the iso-surface

@@ -80,7 +80,7 @@ pub fn smooth(mesh: &Mesh, options: &Smoothing) -> Result<Mesh, VolumeError> {
         previous = std::mem::replace(&mut current, next);
     }
     let positions = result.iter().map(|p| p.map(|c| c as f32)).collect();
-    Ok(Mesh::new(positions, mesh.triangles.clone())?)
+    Ok(Mesh::new(positions, mesh.triangles.to_vec())?)
 }
 
 /// The Hamming-windowed Chebyshev coefficients of the ideal low-pass filter, its cut-off
