@@ -32,12 +32,14 @@ pub(crate) fn fill_chords(mesh: &Mesh, topology: &Topology, line: &mut RawLine) 
         line.radii.push(old.radii[i]);
         line.areas.push(old.areas[i]);
         line.walls.push(old.walls[i].clone());
+        line.normals.push(old.normals[i]);
         if next.peek().is_some_and(|(at, _)| *at == i) {
             for f in next.next().expect("peeked").1 {
                 line.points.push(f.centroid);
                 line.radii.push(f.radius);
                 line.areas.push(f.area);
                 line.walls.push(vec![f.wall]);
+                line.normals.push(DVec3::ZERO);
             }
         }
     }
@@ -146,6 +148,7 @@ mod tests {
             radii: cut(&raw.radii, from, to),
             areas: cut(&raw.areas, from, to),
             walls: cut(&raw.walls, from, to),
+            normals: cut(&raw.normals, from, to),
             crescents: Vec::new(),
         };
         let chord = |l: &RawLine| {

@@ -337,6 +337,7 @@ fn branch_tree(
                     let points = cl.points.iter().map(|&p| DVec3::from(p)).collect();
                     let walls = vec![Vec::new(); cl.len()];
                     RawLine {
+                        normals: vec![DVec3::ZERO; cl.len()],
                         walls,
                         points,
                         radii: cl.radii,

@@ -115,6 +115,8 @@ pub(crate) fn join(parent: &mut RawLine, children: &mut [&mut RawLine], j: DVec3
     parent.radii.push(r);
     parent.areas.push(area);
     parent.walls.push(seeds.clone());
+    parent.normals.push(DVec3::ZERO);
+    untilted(parent);
     for child in children.iter_mut() {
         let n = child.points.len();
         // The child's own direction near the fork (its far end may lie anywhere).
@@ -127,6 +129,8 @@ pub(crate) fn join(parent: &mut RawLine, children: &mut [&mut RawLine], j: DVec3
         child.radii.insert(0, r);
         child.areas.insert(0, area);
         child.walls.insert(0, seeds.clone());
+        child.normals.insert(0, DVec3::ZERO);
+        untilted(child);
     }
 }
 
@@ -160,11 +164,19 @@ fn trimmed(
 /// A section this many times the branch's median radius spans more than the branch.
 const WIDE: f64 = 1.25;
 
+/// A fork widens the sections on one side, up to several radii from it, which the final
+/// smoothing's tilt correction (a wall sloping alike all round, as folds do) does not
+/// describe: the branches that meet at a junction are smoothed without it.
+fn untilted(line: &mut RawLine) {
+    line.normals.fill(DVec3::ZERO);
+}
+
 fn truncate(line: &mut RawLine, keep: std::ops::Range<usize>) {
     line.points = line.points[keep.clone()].to_vec();
     line.radii = line.radii[keep.clone()].to_vec();
     line.areas = line.areas[keep.clone()].to_vec();
-    line.walls = line.walls[keep].to_vec();
+    line.walls = line.walls[keep.clone()].to_vec();
+    line.normals = line.normals[keep].to_vec();
 }
 
 /// The parent's direction of travel into the junction.

@@ -14,7 +14,7 @@ use crate::plane_cut::{
 };
 use crate::raw_line::RawLine;
 use crate::sections::Sections;
-use crate::smooth::smooth;
+use crate::smooth::{smooth, smooth_tilted};
 use crate::wall::wall_section;
 
 /// How many times the cuts are re-aimed along the tangent of the previous pass.
@@ -23,6 +23,11 @@ const PASSES: usize = 3;
 /// and of the output points (chosen on the lumen-synth helices and colon; see docs/method.md).
 const TANGENT_SMOOTHING: f64 = 1.0;
 const POINT_SMOOTHING: f64 = 2.0;
+/// Largest move of an output point by the tilt correction, in local radii: on the
+/// lumen-synth colons from 100k triangles up every correction is below it, and it bounds
+/// what a noisy radius profile can do (a wall moved 0.2 mm out on the 20k colon moved the
+/// line by 0.1 r without it, 0.02 r with it, as without the correction).
+const TILT_LIMIT: f64 = 0.01;
 
 /// Refines the breadth-first sections into cross-sections normal to the centerline.
 ///
@@ -102,6 +107,8 @@ pub(crate) fn refine(
     // wall distance starts.
     let mut wall_vertices: Vec<Option<VertexId>> = vec![None; stations.len()];
     let mut crescents = Vec::new();
+    // The normal of each station's last cut, for the final smoothing's tilt correction.
+    let mut normals = vec![DVec3::ZERO; stations.len()];
     let surface = Surface { mesh, topology, blocked };
     for pass in 0..PASSES {
         let last = pass + 1 == PASSES;
@@ -126,7 +133,10 @@ pub(crate) fn refine(
                 surface.cut(section, rings[k], plane, bend, last)
             })
             .collect();
-        for (&i, cut) in kept.iter().zip(cuts) {
+        for ((&i, cut), &(t, _)) in kept.iter().zip(cuts).zip(&tangents) {
+            if last {
+                normals[i] = t;
+            }
             match cut {
                 Some(cut) => {
                     if let Some(pole) = cut.pole {
@@ -142,16 +152,18 @@ pub(crate) fn refine(
         }
     }
 
-    let kept = points.iter().zip(radii).zip(areas).zip(wall_vertices);
-    let kept = kept.filter_map(|(((p, r), a), w)| p.map(|p| (p, r, a, w)));
+    let kept = points.iter().zip(radii).zip(areas).zip(wall_vertices).zip(normals);
+    let kept = kept.filter_map(|((((p, r), a), w), t)| p.map(|p| (p, r, a, w, t)));
     let mut raw = RawLine {
         crescents,
         points: vec![inlet.0],
         radii: vec![inlet.1],
         areas: vec![inlet.2],
         walls: vec![start.vertices().to_vec()],
+        normals: vec![DVec3::ZERO],
     };
-    for (p, r, a, w) in kept {
+    for (p, r, a, w, t) in kept {
+        raw.normals.push(t);
         raw.points.push(p);
         raw.radii.push(r);
         raw.areas.push(a);
@@ -161,6 +173,7 @@ pub(crate) fn refine(
     raw.radii.push(outlet.1);
     raw.areas.push(outlet.2);
     raw.walls.push(end.vertices().to_vec());
+    raw.normals.push(DVec3::ZERO);
     raw
 }
 
@@ -259,14 +272,28 @@ pub(crate) fn finish(mesh: &Mesh, topology: &Topology, mut raw: RawLine) -> Cent
     fill_chords(mesh, topology, &mut raw);
     // The points themselves smoothed over two radii either way: on folds and on coarse
     // meshes the cuts' errors alternate from station to station and average out, and on a
-    // fold's flank a cut shifts with any tilt, so the flanks count for less.
+    // fold's flank a cut shifts with any tilt of its plane, so the fit takes that shift in
+    // and the flanks count for less.
     let mut points = raw.points;
     for (centroid, pole) in raw.crescents {
         if let Some(p) = points.iter_mut().find(|p| **p == centroid) {
             *p = pole;
         }
     }
-    let out_points = smooth(&points, &raw.radii, POINT_SMOOTHING, true);
+    // The fit that takes each cut's tilt shift in (see `tilt_sensitivity`) moves a point
+    // from the plain fit's by the error it models, a fraction of a percent of the radius on
+    // the synthetic colons; where the radius profile is noisy (a coarse mesh, a collapsed
+    // real lumen) it asks for more, and is held to TILT_LIMIT.
+    let plain = smooth(&points, &raw.radii, POINT_SMOOTHING, true);
+    let tilt = tilt_sensitivity(&points, &raw.radii, &raw.normals);
+    let tilted =
+        smooth_tilted(&points, &raw.radii, POINT_SMOOTHING, true, Some((&tilt, &raw.normals)));
+    let out_points: Vec<DVec3> = plain
+        .iter()
+        .zip(&tilted)
+        .zip(&raw.radii)
+        .map(|((&p, &t), &r)| p + (t - p).clamp_length_max(TILT_LIMIT * r))
+        .collect();
     // On a real tube every point is a radius inside the walls; on a pathological mesh (a
     // spike, an end folded over itself) smoothing could overshoot, and no point may leave
     // the mesh's bounding box.
@@ -282,6 +309,29 @@ pub(crate) fn finish(mesh: &Mesh, topology: &Topology, mut raw: RawLine) -> Cent
     let points = out_points.iter().map(|p| p.to_array()).collect();
     Centerline::with_section_radii(points, inscribed, raw.radii, Method::Planar)
         .with_section_areas(raw.areas)
+}
+
+/// Per point, how far its cut's centroid moves sideways per radian of tilt of its plane,
+/// along the tilt: `-r r'` on a wall whose radius `r` changes by `r'` per unit length alike
+/// all round (a fold's flank: the tilted plane meets the wall nearer the axis on one side and
+/// farther on the other), `r'` taken over half a radius either way; zero for a point with no
+/// cut normal.
+fn tilt_sensitivity(points: &[DVec3], radii: &[f64], normals: &[DVec3]) -> Vec<f64> {
+    const SPAN: usize = 2;
+    let n = points.len();
+    let mut s = vec![0.0; n];
+    for i in 1..n {
+        s[i] = s[i - 1] + points[i].distance(points[i - 1]);
+    }
+    (0..n)
+        .map(|j| {
+            let (a, b) = (j.saturating_sub(SPAN).max(1), (j + SPAN).min(n.saturating_sub(2)));
+            if normals[j] == DVec3::ZERO || b <= a || s[b] <= s[a] {
+                return 0.0;
+            }
+            -radii[j] * (radii[b] - radii[a]) / (s[b] - s[a])
+        })
+        .collect()
 }
 
 /// A station's cut: its centroid, mean (or, before the last pass, equivalent) radius, area,

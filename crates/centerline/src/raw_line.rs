@@ -12,6 +12,9 @@ pub(crate) struct RawLine {
     pub radii: Vec<f64>,
     pub areas: Vec<f64>,
     pub walls: Vec<Vec<VertexId>>,
+    /// The normal each point's cut was made with (zero where there was none: the ends, the
+    /// chords' cuts, the branches that meet at a fork).
+    pub normals: Vec<DVec3>,
     /// The (centroid, pole) of each cut whose centroid lies outside its section: `finish`
     /// puts the pole in its place. (The junctions' axes are fitted to the centroids.)
     pub crescents: Vec<(DVec3, DVec3)>,

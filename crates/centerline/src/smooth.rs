@@ -12,6 +12,20 @@ use glam::DVec3;
 /// span more than `MAX_TURN` of bend it is narrowed, since there the quadratic itself starts
 /// to cut the corner.
 pub(crate) fn smooth(line: &[DVec3], radii: &[f64], width: f64, by_slope: bool) -> Vec<DVec3> {
+    smooth_tilted(line, radii, width, by_slope, None)
+}
+
+/// [`smooth`], where each inner point `j` is a cut's centroid that a tilt of its plane
+/// shifts: `c_j = x(s_j) + d_j (t_j - x'(s_j))` for the line `x` through the sections'
+/// centres, the cut's normal `t_j` and its tilt sensitivity `d_j` (`tilt`: the `d_j` and
+/// `t_j`); the quadratic `x` is fitted to that model. With every `d_j` zero it is [`smooth`].
+pub(crate) fn smooth_tilted(
+    line: &[DVec3],
+    radii: &[f64],
+    width: f64,
+    by_slope: bool,
+    tilt: Option<(&[f64], &[DVec3])>,
+) -> Vec<DVec3> {
     let n = line.len();
     let mut s = vec![0.0; n];
     for i in 1..n {
@@ -39,12 +53,17 @@ pub(crate) fn smooth(line: &[DVec3], radii: &[f64], width: f64, by_slope: bool) 
             }
             count += 1;
             let w = (1.0 - sigma * sigma) * slope_weight[j];
-            let basis = [1.0, sigma, sigma * sigma];
+            let (d, shift) = match tilt {
+                Some((d, t)) => (d[j] / h, t[j] * d[j]),
+                None => (0.0, DVec3::ZERO),
+            };
+            let basis = [1.0, sigma - d, sigma * sigma - 2.0 * d * sigma];
+            let target = line[j] - shift;
             for r in 0..3 {
                 for c in 0..3 {
                     m[r][c] += w * basis[r] * basis[c];
                 }
-                rhs[r] += w * basis[r] * line[j];
+                rhs[r] += w * basis[r] * target;
             }
         }
         // Too few neighbours to pin a quadratic down.
@@ -102,6 +121,36 @@ fn det3(m: [[f64; 3]; 3]) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn takes_in_the_shift_that_tilted_cuts_give_on_a_sloping_wall() {
+        // A straight axis along x through folds (the sensitivity -r r' alternating every 1.3
+        // radii), every cut made 0.02 rad off it: each centroid moved by d times the tilt.
+        let n = 81;
+        let truth: Vec<DVec3> = (0..n).map(|i| DVec3::new(i as f64 * 0.25, 0.0, 0.0)).collect();
+        let radii = vec![1.0; n];
+        let inner = |i: usize| i > 0 && i + 1 < n;
+        let d: Vec<f64> =
+            (0..n)
+                .map(|i| {
+                    if inner(i) {
+                        (i as f64 * 0.25 * std::f64::consts::TAU / 1.3).sin()
+                    } else {
+                        0.0
+                    }
+                })
+                .collect();
+        let cut_normal = DVec3::new(1.0, 0.02, 0.0).normalize();
+        let normals: Vec<DVec3> =
+            (0..n).map(|i| if inner(i) { cut_normal } else { DVec3::ZERO }).collect();
+        let centroids: Vec<DVec3> =
+            (0..n).map(|i| truth[i] + (normals[i] - DVec3::X) * d[i]).collect();
+        let error = |line: &[DVec3]| (8..n - 8).map(|i| line[i].y.abs()).fold(0.0, f64::max);
+        let plain = smooth(&centroids, &radii, 2.0, false);
+        let tilted = smooth_tilted(&centroids, &radii, 2.0, false, Some((&d, &normals)));
+        assert!(error(&plain) > 5e-4, "the plain fit keeps part of the shift: {}", error(&plain));
+        assert!(error(&tilted) < 1e-4, "{}", error(&tilted));
+    }
 
     #[test]
     fn keeps_a_parabola_and_its_ends_and_removes_alternating_scatter() {

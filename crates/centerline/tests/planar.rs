@@ -240,4 +240,7 @@ fn colon_like_tube_is_centred() {
     assert!(err.all.p95 <= 0.03, "p95 {} r", err.all.p95);
     assert!(err.core.max <= 0.05, "core max {} r", err.core.max);
     assert!(err.coverage >= 0.98, "coverage {}", err.coverage);
+    // The fit that takes the cuts' tilt shift in: measured 0.70 / 1.39% r in the core, 0.81
+    // / 1.70 without it.
+    assert!(err.core.mean <= 0.0075 && err.core.p95 <= 0.016, "{:?}", err.core);
 }
