@@ -25,8 +25,9 @@ const TANGENT_SMOOTHING: f64 = 1.0;
 const POINT_SMOOTHING: f64 = 2.0;
 /// Largest move of an output point by the tilt correction, in local radii: on the
 /// lumen-synth colons from 100k triangles up every correction is below it, and it bounds
-/// what a noisy radius profile can do (a wall moved 0.2 mm out on the 20k colon moved the
-/// line by 0.1 r without it, 0.02 r with it, as without the correction).
+/// what a noisy radius profile can do (on the 20k colon with its wall moved 0.2 mm out, the
+/// correction without this limit moved the line by 0.1 r; with it, by 0.02 r, as the plain
+/// fit does).
 const TILT_LIMIT: f64 = 0.01;
 
 /// Refines the breadth-first sections into cross-sections normal to the centerline.
@@ -275,25 +276,35 @@ pub(crate) fn finish(mesh: &Mesh, topology: &Topology, mut raw: RawLine) -> Cent
     // fold's flank a cut shifts with any tilt of its plane, so the fit takes that shift in
     // and the flanks count for less.
     let mut points = raw.points;
+    let mut normals = raw.normals;
     for (centroid, pole) in raw.crescents {
-        if let Some(p) = points.iter_mut().find(|p| **p == centroid) {
-            *p = pole;
+        if let Some(k) = points.iter().position(|p| *p == centroid) {
+            // A pole does not move with its cut's tilt as a centroid does.
+            (points[k], normals[k]) = (pole, DVec3::ZERO);
         }
     }
+    debug_assert_eq!(points.len(), normals.len());
     // The fit that takes each cut's tilt shift in (see `tilt_sensitivity`) moves a point
     // from the plain fit's by the error it models, a fraction of a percent of the radius on
     // the synthetic colons; where the radius profile is noisy (a coarse mesh, a collapsed
     // real lumen) it asks for more, and is held to TILT_LIMIT.
     let plain = smooth(&points, &raw.radii, POINT_SMOOTHING, true);
-    let tilt = tilt_sensitivity(&points, &raw.radii, &raw.normals);
-    let tilted =
-        smooth_tilted(&points, &raw.radii, POINT_SMOOTHING, true, Some((&tilt, &raw.normals)));
-    let out_points: Vec<DVec3> = plain
-        .iter()
-        .zip(&tilted)
-        .zip(&raw.radii)
-        .map(|((&p, &t), &r)| p + (t - p).clamp_length_max(TILT_LIMIT * r))
-        .collect();
+    let tilt = tilt_sensitivity(&points, &raw.radii, &normals);
+    let out_points: Vec<DVec3> = if tilt.iter().all(|&d| d == 0.0) {
+        plain
+    } else {
+        let tilted =
+            smooth_tilted(&points, &raw.radii, POINT_SMOOTHING, true, Some((&tilt, &normals)));
+        (0..points.len())
+            .map(|i| match tilted[i] == points[i] {
+                // No tilted fit there (too few neighbours, or one pulled far off).
+                true => plain[i],
+                false => {
+                    plain[i] + (tilted[i] - plain[i]).clamp_length_max(TILT_LIMIT * raw.radii[i])
+                }
+            })
+            .collect()
+    };
     // On a real tube every point is a radius inside the walls; on a pathological mesh (a
     // spike, an end folded over itself) smoothing could overshoot, and no point may leave
     // the mesh's bounding box.
@@ -314,8 +325,8 @@ pub(crate) fn finish(mesh: &Mesh, topology: &Topology, mut raw: RawLine) -> Cent
 /// Per point, how far its cut's centroid moves sideways per radian of tilt of its plane,
 /// along the tilt: `-r r'` on a wall whose radius `r` changes by `r'` per unit length alike
 /// all round (a fold's flank: the tilted plane meets the wall nearer the axis on one side and
-/// farther on the other), `r'` taken over half a radius either way; zero for a point with no
-/// cut normal.
+/// farther on the other), `r'` taken over two points either way (half a radius between
+/// stations); zero for a point with no cut normal.
 fn tilt_sensitivity(points: &[DVec3], radii: &[f64], normals: &[DVec3]) -> Vec<f64> {
     const SPAN: usize = 2;
     let n = points.len();

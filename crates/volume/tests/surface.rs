@@ -186,7 +186,7 @@ fn voxelized_colon_at_8_voxels_per_radius() {
         VoxelGrid { spacing: [s, 0.9 * s, s], oblique_degrees: 30.0, ..VoxelGrid::default() };
     let err = voxel_tube_error(&truth, &grid);
     // The accuracy issue's colon limits (mean 1%, p95 3%, max 5% of r), not the volume
-    // issue's 0.5 / 1.5 / 3%: the meshed colon itself is at 0.5-0.8% mean, its folds tilting
+    // issue's 0.5 / 1.5 / 3%: the meshed colon itself is at 0.5-0.7% mean, its folds tilting
     // the cuts' tangent. Measured here: 0.81 / 1.82 / 2.29% (seed 2).
     assert!(err.core.mean <= 0.01 && err.core.p95 <= 0.03 && err.core.max <= 0.05, "{err:?}");
 }
