@@ -71,13 +71,10 @@ def test_dask_local_cluster(cohort, tmp_path):
             assert {r["status"] for r in again if r["ok"]} == {"kept"}
 
 
-def test_dask_runs_a_task_again_when_its_worker_is_lost(cohort, tmp_path):
-    distributed = pytest.importorskip("distributed")
-    marker = str(tmp_path / "killed")
-    doomed = cohort[5]
+def die_once_on(doomed, marker):
+    """A worker's setup: its first task for `doomed` ends the worker process mid-task."""
 
-    def die_once_on_the_doomed_file():
-        # In each worker: the first task for `doomed` ends its worker process mid-task.
+    def setup():
         import lumen.cohort
 
         real = lumen.cohort.process_file
@@ -90,14 +87,23 @@ def test_dask_runs_a_task_again_when_its_worker_is_lost(cohort, tmp_path):
 
         lumen.cohort.process_file = process_file
 
-    out = tmp_path / "out"
-    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
-        with distributed.Client(cluster) as client:
-            client.run(die_once_on_the_doomed_file)
-            rows = lumen.distributed.map(cohort, out, client=client, format="csv")
+    return setup
+
+
+def check_rerun(rows, cohort, out, marker):
     assert os.path.exists(marker)
     check_rows(rows, cohort, out, "csv")
     assert rows[5]["ok"] and rows[5]["status"] == "done"
+
+
+def test_dask_runs_a_task_again_when_its_worker_is_lost(cohort, tmp_path):
+    distributed = pytest.importorskip("distributed")
+    marker, out = str(tmp_path / "killed"), tmp_path / "out"
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
+        with distributed.Client(cluster) as client:
+            client.run(die_once_on(cohort[5], marker))
+            rows = lumen.distributed.map(cohort, out, client=client, format="csv")
+    check_rerun(rows, cohort, out, marker)
 
 
 def test_ray(cohort, tmp_path):
@@ -112,35 +118,14 @@ def test_ray(cohort, tmp_path):
 
 def test_ray_runs_a_task_again_when_its_worker_is_lost(cohort, tmp_path):
     ray = pytest.importorskip("ray")
-    marker = str(tmp_path / "killed")
-    doomed = cohort[5]
-
-    def die_once_on_the_doomed_file():
-        import lumen.cohort
-
-        real = lumen.cohort.process_file
-
-        def process_file(path, *args, **kwargs):
-            if path == doomed and not os.path.exists(marker):
-                open(marker, "w").close()
-                os._exit(1)
-            return real(path, *args, **kwargs)
-
-        lumen.cohort.process_file = process_file
-
-    out = tmp_path / "out"
-    ray.init(
-        num_cpus=2,
-        include_dashboard=False,
-        runtime_env={"worker_process_setup_hook": die_once_on_the_doomed_file},
-    )
+    marker, out = str(tmp_path / "killed"), tmp_path / "out"
+    setup = die_once_on(cohort[5], marker)
+    ray.init(num_cpus=2, include_dashboard=False, runtime_env={"worker_process_setup_hook": setup})
     try:
         rows = lumen.distributed.map(cohort, out, engine="ray", format="csv")
     finally:
         ray.shutdown()
-    assert os.path.exists(marker)
-    check_rows(rows, cohort, out, "csv")
-    assert rows[5]["ok"] and rows[5]["status"] == "done"
+    check_rerun(rows, cohort, out, marker)
 
 
 def test_cli_shares_cover_every_file_once(cohort, lumen_bin, tmp_path):

@@ -1,8 +1,8 @@
 //! numpy arrays to lumen's buffers and back.
 
-use lumen_centerline::{Centerline, CenterlineTree, Junction, Method};
 use std::borrow::Cow;
 
+use lumen_centerline::{Centerline, CenterlineTree, Junction, Method};
 use lumen_mesh::Mesh;
 use numpy::ndarray::{Array1, Array2, ArrayView2};
 use numpy::{
