@@ -4,9 +4,8 @@
 
 - overhead: ``lumen.extract(trimesh_mesh)`` (the mesh already in memory) against the CLI's
   whole process on the same file (``lumen extract MESH -o out.csv``); issue target <= 1.1.
-- in place: ``lumen.extract((vertices, faces))`` with float32 vertices, which lumen reads
-  where they are, and uint32 faces (copied; trimesh's float64 / int64 arrays are converted
-  once).
+- in place: ``lumen.extract((vertices, faces))`` with float32 vertices and uint32 faces,
+  which lumen reads where they are (trimesh's float64 / int64 arrays are converted once).
 - threads: two Python threads each extracting the mesh with ``threads=1``, against the same
   two extractions one after the other; target <= 0.65 on two cores.
 
@@ -72,7 +71,7 @@ def main():
     print(f"| measure ({a.runs} interleaved runs, medians) | ms |")
     print("|---|---|")
     for k, label in (("cli", "CLI whole process"), ("python", "lumen.extract(trimesh)"),
-                     ("native", "lumen.extract((float32, uint32)), vertices read in place"),
+                     ("native", "lumen.extract((float32, uint32)), read in place"),
                      ("serial", "2 extractions one after the other, threads=1"),
                      ("threads", "2 extractions in 2 Python threads, threads=1")):
         print(f"| {label} | {med[k]:.0f} |")

@@ -116,3 +116,37 @@ def test_the_gil_is_released_while_lumen_works():
     during = [t for t in ticks if start < t < end]
     gaps = np.diff([start, *during, end])
     assert len(during) > 1000 and gaps.max() < 0.5 * (end - start), (len(during), gaps.max(), end - start)
+
+
+def test_faces_written_during_a_call_never_crash_the_interpreter():
+    # Another thread rewrites the faces lumen reads in place (the GIL is released while it
+    # works): a result, a MeshError or a LumenError, never a crash. In a child process.
+    script = textwrap.dedent(
+        """
+        import threading, numpy as np, lumen
+        v, f, _ = lumen.synth.helix(triangles=20_000, seed=3)
+        f = np.ascontiguousarray(f, dtype=np.uint32)
+        done = threading.Event()
+        def scribble():
+            rng = np.random.default_rng(1)
+            while not done.is_set():
+                f[rng.integers(len(f)), rng.integers(3)] = rng.integers(len(v))
+        t = threading.Thread(target=scribble)
+        t.start()
+        outcomes = {}
+        try:
+            for _ in range(40):
+                try:
+                    lumen.extract((v, f), threads=1)
+                    kind = "result"
+                except lumen.LumenError as e:
+                    kind = type(e).__name__
+                outcomes[kind] = outcomes.get(kind, 0) + 1
+        finally:
+            done.set()
+            t.join()
+        print("survived", outcomes)
+        """
+    )
+    out = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True)
+    assert out.returncode == 0 and "survived" in out.stdout, out.stderr[-2000:]

@@ -63,7 +63,7 @@ def test_non_contiguous_views_are_read_in_place(helix, cli_csv):
     same_as_cli(lumen.extract((big_endian, f)), cli_csv)
 
 
-def test_vertices_in_lumens_layout_are_not_copied(helix, cli_csv):
+def test_arrays_in_lumens_layout_are_not_copied(helix, cli_csv):
     v, f, _, _ = helix
     assert v.dtype == np.float32 and f.dtype == np.uint32
 
@@ -74,13 +74,12 @@ def test_vertices_in_lumens_layout_are_not_copied(helix, cli_csv):
     def address(a):
         return a.__array_interface__["data"][0]
 
-    # float32 vertices are read where they are; faces are always copied (another thread
-    # could write them during the call, and the topology trusts its indices).
-    at_v, at_f = addresses(v, f)
-    assert at_v == address(v) and at_f != address(f)
+    assert addresses(v, f) == (address(v), address(f))
     i32 = f.astype(np.int32)
-    assert addresses(v, i32)[0] == address(v)
-    # Other vertex dtypes and layouts are converted: not the caller's memory.
+    assert addresses(v, i32) == (address(v), address(i32))
+    # Other dtypes and layouts are converted: not the caller's memory.
+    i64 = f.astype(np.int64)
+    assert addresses(v, i64)[1] != address(i64)
     f64 = v.astype(np.float64)
     assert addresses(f64, f)[0] != address(f64)
     wide = np.zeros((len(v), 6), dtype=np.float32)

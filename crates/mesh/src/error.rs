@@ -24,6 +24,13 @@ pub enum MeshError {
         /// The first non-finite coordinate found.
         value: f32,
     },
+    /// The faces changed while they were read: another thread wrote the caller's buffer
+    /// that [`Mesh::with_borrowed`](crate::Mesh::with_borrowed) reads in place.
+    #[error("the faces changed while lumen read them (at vertex {vertex}): another thread wrote the array")]
+    ChangedWhileRead {
+        /// A vertex whose corners the two reads counted differently.
+        vertex: u32,
+    },
     /// More vertices or faces than u32 ids can hold.
     #[error("{what} count {count} exceeds the u32 index range")]
     TooLarge {

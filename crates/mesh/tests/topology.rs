@@ -115,6 +115,17 @@ fn reference(mesh: &Mesh) -> Reference {
 
 fn assert_matches_reference(mesh: &Mesh) {
     let topo = Topology::build(mesh).unwrap();
+    // The same from the faces borrowed in place, which the build reads with its checks on.
+    let positions = std::borrow::Cow::Borrowed(&mesh.positions[..]);
+    Mesh::with_borrowed(positions, std::borrow::Cow::Borrowed(&mesh.triangles[..]), |m| {
+        assert!(m.triangles.is_borrowed());
+        let checked = Topology::build(m).unwrap();
+        for h in 0..mesh.triangles.len() as u32 * 3 {
+            assert_eq!(checked.twin(m, HalfEdgeId(h)), topo.twin(mesh, HalfEdgeId(h)));
+        }
+        assert_eq!(checked.boundary_loops(), topo.boundary_loops());
+    })
+    .unwrap();
     let r = reference(mesh);
     for h in 0..mesh.triangles.len() as u32 * 3 {
         let h = HalfEdgeId(h);

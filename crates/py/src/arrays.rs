@@ -3,7 +3,7 @@
 use std::borrow::Cow;
 
 use lumen_centerline::{Centerline, CenterlineTree, Junction, Method};
-use lumen_mesh::Mesh;
+use lumen_mesh::{first_where, Mesh};
 use numpy::ndarray::{Array1, Array2, ArrayView2};
 use numpy::{
     IntoPyArray, PyArray2, PyArrayMethods, PyReadonlyArray2, PyUntypedArray, PyUntypedArrayMethods,
@@ -87,10 +87,25 @@ macro_rules! face_types {
         impl FaceView<'_> {
             /// Any integer dtype, any strides; an index that is negative or past u32 names
             /// its face (the range against the vertex count is [`Mesh::new`]'s check).
-            /// Always copied: they are the indices the topology's unchecked build trusts, and
-            /// another Python thread could write them while the call runs without the GIL.
-            fn triangles(&self) -> Result<Vec<[u32; 3]>, String> {
-                match self { $(FaceView::$variant(v) => rows(v.view(), index_triple)),* }
+            /// uint32 and int32 in C order are read where they are (the topology's build
+            /// checks what it reads twice there: another Python thread could write them).
+            fn triangles(&self) -> Result<Cow<'_, [[u32; 3]]>, String> {
+                match self {
+                    FaceView::U32(v) => if let Some(t) = in_place(v) {
+                        return Ok(Cow::Borrowed(t));
+                    },
+                    FaceView::I32(v) => if let Some(t) = in_place(v) {
+                        // Non-negative int32 is uint32 bit for bit.
+                        return match first_where(t, |t| t.iter().any(|&i| i < 0)) {
+                            Some(f) => Err(index_triple(f, t[f]).err().unwrap_or_else(|| {
+                                format!("face {f} changed while lumen read it")
+                            })),
+                            None => Ok(Cow::Borrowed(bytemuck::cast_slice(t))),
+                        };
+                    },
+                    _ => {}
+                }
+                match self { $(FaceView::$variant(v) => rows(v.view(), index_triple).map(Cow::Owned)),* }
             }
         }
     };
@@ -147,10 +162,10 @@ impl<'py> Borrowed<'py> {
 }
 
 impl Views<'_> {
-    /// Runs `f` on the mesh of the arrays, checked as every reader's meshes are. Vertices
-    /// already in lumen's layout (float32, C order; `_input.py` has made them aligned) are
-    /// read where they are; other vertices, and the faces, are converted in one pass, in
-    /// parallel on the current thread pool.
+    /// Runs `f` on the mesh of the arrays, checked as every reader's meshes are. Arrays
+    /// already in lumen's layout (float32 vertices, uint32 or int32 faces, C order;
+    /// `_input.py` has made them aligned) are read where they are; any other is converted in
+    /// one pass, in parallel on the current thread pool.
     pub fn with_mesh<R>(&self, f: impl FnOnce(&Mesh) -> R) -> Result<R, String> {
         let positions = match &self.vertices {
             VertexView::F32(v) => match in_place(v) {
@@ -159,7 +174,7 @@ impl Views<'_> {
             },
             VertexView::F64(v) => Cow::Owned(rows(v.view(), |_, p| Ok(p.map(|c| c as f32)))?),
         };
-        let triangles = Cow::Owned(self.faces.triangles()?);
+        let triangles = self.faces.triangles()?;
         Mesh::with_borrowed(positions, triangles, f).map_err(|e| lumen_pipeline::message(&e))
     }
 }

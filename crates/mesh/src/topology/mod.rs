@@ -39,7 +39,7 @@ impl Topology {
     /// no part in the topology.
     pub fn build(mesh: &Mesh) -> Result<Self, MeshError> {
         let degenerate_faces = check_indices(mesh)?;
-        let vertex_half_edges = vertex_half_edges::vertex_half_edges(mesh);
+        let vertex_half_edges = vertex_half_edges::vertex_half_edges(mesh)?;
         let census = twins::census(&vertex_half_edges);
         let boundary_loops =
             boundary_loops::boundary_loops(mesh, &vertex_half_edges, &census.boundary);

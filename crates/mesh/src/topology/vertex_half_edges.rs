@@ -1,9 +1,11 @@
 //! Vertex to outgoing half-edges, by a parallel counting sort.
 
+use std::sync::atomic::{AtomicU32, Ordering};
+
 use rayon::prelude::*;
 
 use super::shared_slots::SharedSlots;
-use crate::{HalfEdgeId, Mesh, VertexId};
+use crate::{HalfEdgeId, Mesh, MeshError, VertexId};
 
 /// The half-edges leaving each vertex, with the face's two other corners: the vertex each
 /// points to and the vertex before (the origin of the face's half-edge coming in). A
@@ -56,7 +58,18 @@ impl VertexRuns {
 /// The faces are split into a few contiguous chunks, each counted and scattered by one task
 /// with plain (non-atomic) counters: chunk k writes its entries for vertex v after those of
 /// chunks 0..k, so every run comes out in ascending half-edge order whatever the timing.
-pub(crate) fn vertex_half_edges(mesh: &Mesh) -> VertexRuns {
+///
+/// Faces borrowed from the caller ([`Mesh::with_borrowed`]) are read twice, and another thread
+/// could write them in between: there each write is checked against its chunk's range and
+/// the ranges checked full, so a change is an error, never a write out of place.
+pub(crate) fn vertex_half_edges(mesh: &Mesh) -> Result<VertexRuns, MeshError> {
+    match mesh.triangles.is_borrowed() {
+        true => build::<true>(mesh),
+        false => build::<false>(mesh),
+    }
+}
+
+fn build<const CHECKED: bool>(mesh: &Mesh) -> Result<VertexRuns, MeshError> {
     let n = mesh.vertex_count();
     let tri = &mesh.triangles;
     let chunks = rayon::current_num_threads().clamp(1, 8);
@@ -88,6 +101,19 @@ pub(crate) fn vertex_half_edges(mesh: &Mesh) -> VertexRuns {
         offsets.push(total);
     }
 
+    // Where chunk k's writes for vertex v must end: where chunk k + 1's start, or the run's end.
+    let ends: Vec<Vec<u32>> = match CHECKED {
+        true => (0..cursors.len())
+            .map(|k| match cursors.get(k + 1) {
+                Some(next) => next.clone(),
+                None => offsets[1..].to_vec(),
+            })
+            .collect(),
+        false => Vec::new(),
+    };
+    // A vertex a write for which was refused past its chunk's range.
+    let overran = AtomicU32::new(u32::MAX);
+
     // Left uninitialised: every slot is written exactly once below, so filling it first would
     // only add a pass (and its page faults, all on one thread) over the largest buffers.
     let total = total as usize;
@@ -107,6 +133,10 @@ pub(crate) fn vertex_half_edges(mesh: &Mesh) -> VertexRuns {
                 for c in 0..3 {
                     let v = t[c] as usize;
                     let slot = cursor[v] as usize;
+                    if CHECKED && cursor[v] >= ends[k][v] {
+                        overran.store(v as u32, Ordering::Relaxed);
+                        continue;
+                    }
                     cursor[v] += 1;
                     // SAFETY: the cursors of different chunks cover disjoint slot ranges (built
                     // above from their own counts), each slot is below `total` (the capacity),
@@ -121,18 +151,45 @@ pub(crate) fn vertex_half_edges(mesh: &Mesh) -> VertexRuns {
             }
         },
     );
-    // SAFETY: the counts and the scatter visit the same corners, so all `total` slots of the
-    // three buffers were written above.
+    if CHECKED {
+        let overran = Some(overran.into_inner()).filter(|&v| v != u32::MAX);
+        if let Some(vertex) = overran.or_else(|| first_unfilled(&cursors, &ends)) {
+            return Err(MeshError::ChangedWhileRead { vertex });
+        }
+    }
+    // SAFETY: the counts and the scatter visit the same corners (for borrowed faces, checked
+    // just above: every chunk's cursors ended where its range does), so all `total` slots of
+    // the three buffers were written above.
     unsafe {
         targets.set_len(total);
         prevs.set_len(total);
         half_edges.set_len(total);
     }
-    VertexRuns { offsets, targets, prevs, half_edges }
+    Ok(VertexRuns { offsets, targets, prevs, half_edges })
+}
+
+/// A vertex whose range some chunk did not fill (its cursor short of the range's end).
+fn first_unfilled(cursors: &[Vec<u32>], ends: &[Vec<u32>]) -> Option<u32> {
+    let short = |(c, e): (&Vec<u32>, &Vec<u32>)| c.iter().zip(e).position(|(a, b)| a != b);
+    cursors.iter().zip(ends).find_map(short).map(|v| v as u32)
 }
 
 /// A triangle with a repeated vertex index has no area and no well-defined edges.
 #[inline]
 pub(crate) fn is_degenerate(t: &[u32; 3]) -> bool {
     t[0] == t[1] || t[1] == t[2] || t[0] == t[2]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::first_unfilled;
+
+    #[test]
+    fn a_range_left_short_names_its_vertex() {
+        let ends = vec![vec![2, 5, 9], vec![4, 7, 12]];
+        assert_eq!(first_unfilled(&ends.clone(), &ends), None);
+        let mut cursors = ends.clone();
+        cursors[1][2] = 11;
+        assert_eq!(first_unfilled(&cursors, &ends), Some(2));
+    }
 }
