@@ -130,7 +130,8 @@ def test_faces_written_during_a_call_never_crash_the_interpreter():
         def scribble():
             rng = np.random.default_rng(1)
             while not done.is_set():
-                f[rng.integers(len(f)), rng.integers(3)] = rng.integers(len(v))
+                # Now and then past the last vertex, as a bug in the writer would.
+                f[rng.integers(len(f)), rng.integers(3)] = rng.integers(len(v) + 50)
         t = threading.Thread(target=scribble)
         t.start()
         outcomes = {}

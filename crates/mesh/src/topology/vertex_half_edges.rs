@@ -81,7 +81,10 @@ fn build<const CHECKED: bool>(mesh: &Mesh) -> Result<VertexRuns, MeshError> {
             let mut count = vec![0u32; n];
             for t in part.iter().filter(|t| !is_degenerate(t)) {
                 for &v in t {
-                    count[v as usize] += 1;
+                    // Borrowed faces checked in range can be written out of it since.
+                    if let Some(c) = count.get_mut(v as usize) {
+                        *c += 1;
+                    }
                 }
             }
             count
@@ -132,11 +135,11 @@ fn build<const CHECKED: bool>(mesh: &Mesh) -> Result<VertexRuns, MeshError> {
                 let f = first_face + i as u32;
                 for c in 0..3 {
                     let v = t[c] as usize;
-                    let slot = cursor[v] as usize;
-                    if CHECKED && cursor[v] >= ends[k][v] {
+                    if CHECKED && (v >= n || cursor[v] >= ends[k][v]) {
                         overran.store(v as u32, Ordering::Relaxed);
                         continue;
                     }
+                    let slot = cursor[v] as usize;
                     cursor[v] += 1;
                     // SAFETY: the cursors of different chunks cover disjoint slot ranges (built
                     // above from their own counts), each slot is below `total` (the capacity),
