@@ -13,10 +13,6 @@ use crate::error::CenterlineError;
 /// Loops of at most this many vertices are judged; larger ones are openings.
 pub(crate) const SMALL_LOOP: usize = 16;
 
-/// A front from a hole spreads to about three times its width in a diameter's travel (the
-/// hole's width plus the travel); beyond an opening it stays about as wide.
-const SPREAD: f64 = 2.0;
-
 /// The fins on loops `which`: faces with two external edges whose third edge bounds three or
 /// more faces (a triangle a repair left standing on an edge), ascending.
 pub(crate) fn fins(
@@ -109,41 +105,53 @@ fn at(mesh: &Mesh, v: VertexId) -> DVec3 {
 }
 
 /// Whether the loop `ring` is holes in a wall rather than an opening of a tube, judged on
-/// the surface around each of its cycles: a front run out from the cycle for about its
-/// diameter (in hops of its own edges' length) is a section of the tube beyond an opening,
-/// about as wide as the opening, but a ring round a hole in a wall, about three times the
-/// hole's width.
+/// the surface around each of its cycles against the cycle's size: beside a hole the wall
+/// goes on across it and faces one way, while the wall round an opening faces out all round
+/// the tube. So the faces within `REACH` times the cycle's radius of its centre are looked
+/// at: round a hole their normals nearly agree (their mean, area-weighted, is more than
+/// `COHERENT` of their mean length), round an opening they cancel out. A hole in a tube's
+/// wall qualifies while its width is under about two thirds of the tube's radius, whatever
+/// the mesh's density, and the staircase of a mesh made from voxels averages out.
 pub(crate) fn is_hole(mesh: &Mesh, topology: &Topology, ring: &[VertexId]) -> bool {
     cycles(ring).iter().all(|cycle| {
         let n = cycle.len();
         let c = cycle.iter().map(|&v| at(mesh, v)).sum::<DVec3>() / n as f64;
         let width = cycle.iter().map(|&v| at(mesh, v).distance(c)).fold(0.0, f64::max);
-        let edge =
-            (0..n).map(|i| at(mesh, cycle[i]).distance(at(mesh, cycle[(i + 1) % n]))).sum::<f64>()
-                / n as f64;
-        let hops = ((2.0 * width / edge.max(f64::MIN_POSITIVE)).ceil() as usize).clamp(1, 4 * n);
+        let reach = REACH * width;
+        // The surface within reach of the centre, joined to the cycle through it.
         let mut seen: HashSet<VertexId> = cycle.iter().copied().collect();
-        let mut front: Vec<VertexId> = cycle.clone();
-        for _ in 0..hops {
-            let mut next = Vec::new();
-            for &v in &front {
-                topology.for_each_neighbour(v, |u| {
-                    if seen.insert(u) {
-                        next.push(u);
-                    }
-                });
+        let mut stack: Vec<VertexId> = cycle.clone();
+        let (mut sum, mut total) = (DVec3::ZERO, 0.0);
+        while let Some(v) = stack.pop() {
+            // Each face counted once for each of its corners in reach.
+            for &h in topology.half_edges_from(v) {
+                let [a, b, d] = mesh.triangles[h.face().idx()].map(|i| at(mesh, VertexId(i)));
+                let area = (b - a).cross(d - a);
+                sum += area;
+                total += area.length();
             }
-            if next.is_empty() {
+            topology.for_each_neighbour(v, |u| {
+                if at(mesh, u).distance(c) <= reach && seen.insert(u) {
+                    stack.push(u);
+                }
+            });
+            if seen.len() > MAX_LOOKED_AT {
                 break;
             }
-            front = next;
         }
-        // The front's width, against the cycle's.
-        let centre = front.iter().map(|&v| at(mesh, v)).sum::<DVec3>() / front.len() as f64;
-        let spread = front.iter().map(|&v| at(mesh, v).distance(centre)).fold(0.0, f64::max);
-        spread > SPREAD * width
+        sum.length() > COHERENT * total
     })
 }
+
+/// How far round a small loop the surface is looked at, in the loop's radii.
+const REACH: f64 = 3.0;
+/// How nearly the normals round a hole agree: the length of their mean against their mean
+/// length (1 on a plane; 0.61 and more round lumen-synth colons' holes, 0.32 at most round
+/// the vessel trees' outlets).
+const COHERENT: f64 = 0.5;
+/// Vertices looked at round one loop at most (a loop of 16 vertices on an even mesh has a
+/// few hundred within reach).
+const MAX_LOOKED_AT: usize = 1 << 14;
 
 #[cfg(test)]
 mod tests {

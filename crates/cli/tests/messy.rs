@@ -262,6 +262,50 @@ fn holes_and_fins_from_repairs_are_not_openings() {
     }
 }
 
+/// The largest distance, in radii, from the points of `a` farther than `margin` radii from
+/// both of its ends to `b`, and back.
+fn apart_in_core(a: &[[f64; 3]], b: &[[f64; 3]], margin: f64) -> f64 {
+    let core = |x: &[[f64; 3]]| -> Vec<[f64; 3]> {
+        let (first, last) = (x[0], x[x.len() - 1]);
+        let far = |p: &[f64; 3], q: [f64; 3]| {
+            (0..3).map(|k| (p[k] - q[k]).powi(2)).sum::<f64>().sqrt() > margin * R
+        };
+        x.iter().copied().filter(|p| far(p, first) && far(p, last)).collect()
+    };
+    let one = |x: &[[f64; 3]], y: &[[f64; 3]]| {
+        core(x).into_iter().map(|p| distance_to_polyline(p, y)).fold(0.0, f64::max)
+    };
+    one(a, b).max(one(b, a)) / R
+}
+
+#[test]
+fn faces_dropped_at_random_leave_holes_not_openings() {
+    for (name, tube) in
+        [("open", colon(&params()).unwrap()), ("closed", closed_colon(&params()).unwrap())]
+    {
+        let (clean, _) = extract(&tube.mesh, &format!("clean_random_{name}"), &[]);
+        for seed in 1..=3u64 {
+            // One face in 50, some of them side by side (loops of 4 to 6 vertices, and loops
+            // through a vertex twice).
+            let mut state = seed.wrapping_mul(0x9E37_79B9_7F4A_7C15);
+            let mut holes = tube.mesh.clone();
+            holes.triangles.to_mut().retain(|_| {
+                state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+                (state >> 33) % 50 != 0
+            });
+            let loops = lumen_mesh::Topology::build(&holes).unwrap().boundary_loops().len();
+            assert!(loops > 300, "{name} {seed}: {loops} loops");
+            let (cl, stdout) = extract(&holes, &format!("random_{name}_{seed}"), &[]);
+            assert_eq!(cl.len(), 1, "{name} {seed}: {stdout}");
+            // A closed tube's end is the far tip of its round cap, where the holes' fans can
+            // move it along the cap: it is judged a radius and a half from the ends.
+            let margin = if name == "open" { 0.0 } else { 1.5 };
+            let d = apart_in_core(&cl[0], &clean[0], margin);
+            assert!(d <= 0.1, "{name} {seed}: {d} r from the clean centerline");
+        }
+    }
+}
+
 #[test]
 fn a_surface_in_metres_gives_the_same_centerline_in_metres() {
     for (name, tube) in
