@@ -4,6 +4,10 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+// Big buffers on huge pages: fewer page faults (lumen_mesh::HugePages says how many).
+#[global_allocator]
+static ALLOCATOR: lumen_mesh::HugePages = lumen_mesh::HugePages;
+
 mod cmd;
 mod exit;
 mod input;

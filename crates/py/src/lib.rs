@@ -5,6 +5,10 @@
 //! as `lumen.LumenError` instead of crossing into Python. The Python layer (python/lumen/)
 //! turns meshes of every kind into `(vertices, faces)` arrays and wraps the results.
 
+// Big buffers on huge pages, as the CLI has them (lumen_mesh::HugePages).
+#[global_allocator]
+static ALLOCATOR: lumen_mesh::HugePages = lumen_mesh::HugePages;
+
 mod arrays;
 mod errors;
 mod options;
