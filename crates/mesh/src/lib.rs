@@ -11,7 +11,8 @@
 //! [`Diagnosis`] lists what is wrong with a mesh (for `lumen check`) and [`repair`] fixes what
 //! is safe to fix (for `lumen extract --repair`).
 //!
-//! This crate does no I/O; `lumen-io` fills a [`Mesh`] from files.
+//! This crate does no I/O; `lumen-io` fills a [`Mesh`] from files. [`HugePages`] is the
+//! allocator lumen's programs install: the system's, with big buffers on huge pages.
 //!
 //! ```
 //! use lumen_mesh::{Components, Mesh, Topology};
