@@ -3,7 +3,7 @@
 //!
 //! A million-triangle mesh and its topology live in a few dozen buffers of megabytes, each
 //! touched for the first time by one pass. With 4 KiB pages the kernel takes a fault, and
-//! zeroes a page, every 4 KiB of that pass: on the 1M colon a sixth of `lumen extract`'s
+//! zeroes a page, every 4 KiB of that pass: on the 1M colon 13% of `lumen extract`'s
 //! time went to page faults. Asked for huge pages (`madvise(MADV_HUGEPAGE)`, what glibc's
 //! `glibc.malloc.hugetlb=1` tunable does), a fault maps 2 MiB. Where the kernel's
 //! transparent huge pages are off (`never`) the advice does nothing; where they are
