@@ -162,12 +162,7 @@ pub fn extract_tree_with_topology(
         };
         return extract_tree_with_topology(&trimmed, &t, &Options { inlet, ..options.clone() });
     }
-    let fill: Vec<usize> = small(loops)
-        .into_iter()
-        .filter(|&l| {
-            holes::fillable(topology, loops, l) && holes::is_hole(mesh, topology, loops.group(l))
-        })
-        .collect();
+    let fill = holes::holes_among(mesh, topology, loops, &small(loops));
     if fill.is_empty() {
         return extract_as_is(mesh, topology, options);
     }

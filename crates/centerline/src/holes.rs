@@ -3,8 +3,6 @@
 //! surface around it, a hole in a wall or the opening of a tube (even a coarsely meshed one),
 //! and a hole is closed by a fan before the centerline is extracted.
 
-use std::collections::HashSet;
-
 use glam::DVec3;
 use lumen_mesh::{Csr, FaceId, HalfEdgeId, Mesh, Topology, VertexId};
 
@@ -112,14 +110,22 @@ fn at(mesh: &Mesh, v: VertexId) -> DVec3 {
 /// `COHERENT` of their mean length), round an opening they cancel out. A hole in a tube's
 /// wall qualifies while its width is under about two thirds of the tube's radius, whatever
 /// the mesh's density, and the staircase of a mesh made from voxels averages out.
-pub(crate) fn is_hole(mesh: &Mesh, topology: &Topology, ring: &[VertexId]) -> bool {
+///
+/// `marks`, one per vertex, must be all false; they are left so.
+pub(crate) fn is_hole(
+    mesh: &Mesh,
+    topology: &Topology,
+    ring: &[VertexId],
+    marks: &mut [bool],
+) -> bool {
     cycles(ring).iter().all(|cycle| {
         let n = cycle.len();
         let c = cycle.iter().map(|&v| at(mesh, v)).sum::<DVec3>() / n as f64;
         let width = cycle.iter().map(|&v| at(mesh, v).distance(c)).fold(0.0, f64::max);
         let reach = REACH * width;
         // The surface within reach of the centre, joined to the cycle through it.
-        let mut seen: HashSet<VertexId> = cycle.iter().copied().collect();
+        let mut seen: Vec<VertexId> = cycle.clone();
+        seen.iter().for_each(|v| marks[v.idx()] = true);
         let mut stack: Vec<VertexId> = cycle.clone();
         let (mut sum, mut total) = (DVec3::ZERO, 0.0);
         while let Some(v) = stack.pop() {
@@ -131,7 +137,9 @@ pub(crate) fn is_hole(mesh: &Mesh, topology: &Topology, ring: &[VertexId]) -> bo
                 total += area.length();
             }
             topology.for_each_neighbour(v, |u| {
-                if at(mesh, u).distance(c) <= reach && seen.insert(u) {
+                if at(mesh, u).distance(c) <= reach && !marks[u.idx()] {
+                    marks[u.idx()] = true;
+                    seen.push(u);
                     stack.push(u);
                 }
             });
@@ -139,15 +147,33 @@ pub(crate) fn is_hole(mesh: &Mesh, topology: &Topology, ring: &[VertexId]) -> bo
                 break;
             }
         }
+        seen.iter().for_each(|v| marks[v.idx()] = false);
         sum.length() > COHERENT * total
     })
+}
+
+/// Of the loops `small`, those to close by a fan: [`fillable`] holes ([`is_hole`]).
+pub(crate) fn holes_among(
+    mesh: &Mesh,
+    topology: &Topology,
+    loops: &Csr<VertexId>,
+    small: &[usize],
+) -> Vec<usize> {
+    let mut marks = vec![false; if small.is_empty() { 0 } else { mesh.vertex_count() }];
+    small
+        .iter()
+        .copied()
+        .filter(|&l| {
+            fillable(topology, loops, l) && is_hole(mesh, topology, loops.group(l), &mut marks)
+        })
+        .collect()
 }
 
 /// How far round a small loop the surface is looked at, in the loop's radii.
 const REACH: f64 = 3.0;
 /// How nearly the normals round a hole agree: the length of their mean against their mean
 /// length (1 on a plane; 0.61 and more round lumen-synth colons' holes, 0.32 at most round
-/// the vessel trees' outlets).
+/// the outlets of Gmsh's cerebral tree).
 const COHERENT: f64 = 0.5;
 /// Vertices looked at round one loop at most (a loop of 16 vertices on an even mesh has a
 /// few hundred within reach).
@@ -190,9 +216,13 @@ mod tests {
         let topology = Topology::build(&mesh).unwrap();
         let loops = topology.boundary_loops();
         assert_eq!(loops.len(), 2);
+        let mut marks = vec![false; mesh.vertex_count()];
         for l in 0..2 {
             assert_eq!(loops.group(l).len(), 6);
-            assert!(fillable(&topology, loops, l) && !is_hole(&mesh, &topology, loops.group(l)));
+            assert!(
+                fillable(&topology, loops, l)
+                    && !is_hole(&mesh, &topology, loops.group(l), &mut marks)
+            );
         }
     }
 
@@ -204,10 +234,13 @@ mod tests {
         let loops = topology.boundary_loops();
         let hole: Vec<usize> = (0..loops.len()).filter(|&l| loops.group(l).len() == 3).collect();
         assert_eq!((loops.len(), hole.len()), (3, 1));
-        assert!(is_hole(&mesh, &topology, loops.group(hole[0])));
+        let mut marks = vec![false; mesh.vertex_count()];
+        assert!(is_hole(&mesh, &topology, loops.group(hole[0]), &mut marks));
         // The two ends (48 vertices each), judged the same way, are openings.
         let ends = (0..3).filter(|l| !hole.contains(l));
-        assert!(ends.into_iter().all(|l| !is_hole(&mesh, &topology, loops.group(l))));
+        assert!(ends.into_iter().all(|l| !is_hole(&mesh, &topology, loops.group(l), &mut marks)));
+        assert!(!marks.contains(&true), "the marks are left as they were");
+        assert_eq!(holes_among(&mesh, &topology, loops, &[0, 1, 2]), hole);
         let patched = filled(&mesh, loops, &hole).unwrap();
         let t = Topology::build(&patched).unwrap();
         assert_eq!(t.boundary_loops().len(), 2);

@@ -12,14 +12,14 @@
 
 use std::alloc::{GlobalAlloc, Layout, System};
 
-/// The system allocator, with allocations of [`HUGE`] bytes or more advised to use
+/// The system allocator, with allocations of 2 MiB or more advised to use
 /// transparent huge pages (Linux; elsewhere it is the system allocator). Install it in a
 /// binary with `#[global_allocator] static A: lumen_mesh::HugePages = lumen_mesh::HugePages;`.
 pub struct HugePages;
 
 /// The size of a huge page on x86-64 and of the common arm64 configuration: smaller
 /// allocations cannot hold one.
-pub const HUGE: usize = 2 << 20;
+const HUGE: usize = 2 << 20;
 
 #[cfg(target_os = "linux")]
 fn advise(ptr: *mut u8, size: usize) {

@@ -48,7 +48,7 @@ pub use components::Components;
 pub use csr::Csr;
 pub use diagnosis::{ComponentSummary, Diagnosis};
 pub use error::MeshError;
-pub use huge_pages::{HugePages, HUGE};
+pub use huge_pages::HugePages;
 pub use ids::{FaceId, HalfEdgeId, VertexId};
 pub use mesh::{first_where, Mesh};
 pub use repair::{repair, RepairOptions, RepairReport};
