@@ -77,6 +77,7 @@ class Centerline:
         ]
         self.method: str = native["method"]
         self.cycles_cut: int = int(native["cycles_cut"])
+        self._open_ends: List[bool] = list(native["open_ends"])
         self.summary: Dict[str, Any] = json.loads(native["summary"])
         self.notes: List[str] = list(native.get("notes", []))
         vertices, triangles, frame = native["input"]
@@ -108,6 +109,7 @@ class Centerline:
         d["junctions"] = [(tuple(j.point), j.parent, list(j.children)) for j in self.junctions]
         d["method"] = self.method
         d["cycles_cut"] = self.cycles_cut
+        d["open_ends"] = self._open_ends
         return d
 
     def save(self, path: "os.PathLike[str] | str") -> None:

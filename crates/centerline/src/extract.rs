@@ -247,9 +247,15 @@ fn extract_as_is(
                 finish(mesh, topology, refine(mesh, topology, &sections, inlet, outlet, &blocked))
             }
         };
-        return Ok(CenterlineTree { cycles_cut, ..CenterlineTree::single(cl) });
+        let open_ends = vec![loops.len() == 2];
+        return Ok(CenterlineTree { cycles_cut, open_ends, ..CenterlineTree::single(cl) });
     }
-    let tree = branch_tree(mesh, topology, &ends, &outlet_refs, front, options.method, &blocked);
+    let mut tree =
+        branch_tree(mesh, topology, &ends, &outlet_refs, front, options.method, &blocked);
+    if loops.len() < 2 {
+        // The outlet is a far end found on the surface, not an opening.
+        tree.open_ends.fill(false);
+    }
     Ok(CenterlineTree { cycles_cut, ..tree })
 }
 
@@ -355,6 +361,7 @@ fn branch_tree(
         })
         .collect();
     let parents = front.parents.clone();
+    let open_ends = (0..front.len()).map(|b| front.ends_at(b).is_some()).collect();
     let mut junctions = Vec::new();
     for p in 0..raws.len() {
         let children: Vec<usize> = (0..raws.len()).filter(|&c| parents[c] == Some(p)).collect();
@@ -384,7 +391,7 @@ fn branch_tree(
             Method::Planar => finish(mesh, topology, raw),
         })
         .collect();
-    CenterlineTree { branches, parents, junctions, cycles_cut: front.meetings }
+    CenterlineTree { branches, parents, junctions, cycles_cut: front.meetings, open_ends }
 }
 
 /// The boundary loop `choice` names.

@@ -85,14 +85,42 @@ pub(crate) fn front_tree(
         let cut = narrowest_cuts(&parent, &second_parent, &width);
         cut.into_iter().map(|d| graph.pieces.group(d as usize).to_vec()).collect()
     };
-    let (outlet_of, unreached_outlets) = graph.outlets(topology, outlets, &|_| true);
+    let (outlet_of, _, _, unreached_outlets) = graph.outlets(topology, outlets, &|_| true);
     let keep = graph.kept(mesh, topology, &parent, &outlet_of, blocked);
     // A pruned notch may have been the last piece at its outlet: the last kept one ends it.
-    let (outlet_of, _) = graph.outlets(topology, outlets, &|d| keep[d as usize]);
+    let (outlet_of, last_nodes, first_levels, _) =
+        graph.outlets(topology, outlets, &|d| keep[d as usize]);
     let meetings = (0..nodes)
         .filter(|&d| keep[d] && second_parent[d] != NONE && keep[second_parent[d] as usize])
         .count();
-    let (chains, parents, ends) = branches(&parent, &keep, &outlet_of);
+    let mut chains = branches(&parent, &keep, &outlet_of);
+    if outlets.len() > 1 {
+        // An outlet the front passes beside gets its branch from where the front first came
+        // to it: the last piece there is past it, and in a pouch, round which the front wraps
+        // for many levels, as far as the far wall.
+        let side_nodes: Vec<u32> = (0..outlets.len())
+            .map(|j| {
+                let mut d = last_nodes[j];
+                while d != NONE
+                    && graph.node_level[d as usize] > first_levels[j]
+                    && parent[d as usize] != NONE
+                {
+                    d = parent[d as usize];
+                }
+                d
+            })
+            .collect();
+        // Levels are a hop apart. The front meets an oblique outlet's near rim before its far
+        // one, up to 2 tan(θ) radii before (3 radii at 56°), so the outlet's branch may part
+        // that much after the front came to it; a split later than that is not the outlet's.
+        let hop = std::cell::OnceCell::new();
+        let long = |j: usize, gap: u32| {
+            let hop = *hop.get_or_init(|| mean_edge_length(mesh, topology, &graph.pieces));
+            gap as f64 * hop > OBLIQUE_RIM_RADII * ring(mesh, outlets[j]).1
+        };
+        chains = with_side_outlets(chains, &side_nodes, &graph.node_level, &long);
+    }
+    let (chains, parents, ends) = chains;
     FrontTree { pieces: graph.pieces, chains, parents, ends, meetings, cuts, unreached_outlets }
 }
 
@@ -265,20 +293,25 @@ impl Pieces {
     }
 
     /// The outlet each node ends (`NONE`: none): for each loop, the last piece touching it
-    /// of those `allowed`; and how many loops no piece touches.
+    /// of those `allowed`; that piece for each loop; and how many loops no piece touches.
     fn outlets(
         &self,
         topology: &Topology,
         outlets: &[&[VertexId]],
         allowed: &dyn Fn(u32) -> bool,
-    ) -> (Vec<u32>, usize) {
+    ) -> (Vec<u32>, Vec<u32>, Vec<u32>, usize) {
         let mut outlet_of = vec![NONE; self.len()];
+        let mut nodes = Vec::with_capacity(outlets.len());
+        let mut first_levels = Vec::with_capacity(outlets.len());
         let mut unreached = 0;
         for (j, lp) in outlets.iter().enumerate() {
-            let mut last = NONE;
+            let (mut last, mut first_level) = (NONE, u32::MAX);
             for &u in lp.iter() {
                 topology.for_each_neighbour(u, |w| {
                     let d = self.node_of(w).unwrap_or(NONE);
+                    if d != NONE && allowed(d) {
+                        first_level = first_level.min(self.node_level[d as usize]);
+                    }
                     if d != NONE
                         && allowed(d)
                         && (last == NONE
@@ -292,8 +325,10 @@ impl Pieces {
             if last != NONE && outlet_of[last as usize] == NONE {
                 outlet_of[last as usize] = j as u32;
             }
+            nodes.push(last);
+            first_levels.push(first_level);
         }
-        (outlet_of, unreached)
+        (outlet_of, nodes, first_levels, unreached)
     }
 
     /// Which nodes stay: the root level's, and each child of a kept node that is its only
@@ -411,10 +446,114 @@ fn branches(parent: &[u32], keep: &[bool], outlet_of: &[u32]) -> Chains {
     (branch_nodes, branch_parent, ends)
 }
 
+/// `chains` with a branch of its own to each outlet the front passed beside rather than
+/// ended at (an opening in the side of a tube or a pouch, round which the front never
+/// splits): the branch ends at the piece `side_nodes` gives for the outlet, its rest continues
+/// as a child, and the outlet's branch, that piece then the loop, is another child. A leaf
+/// that reaches no outlet but whose last piece is beside one outlet ends there instead.
+/// Renumbered parents first, as [`branches`] numbers them. Linear in the pieces.
+fn with_side_outlets(
+    (mut chains, mut parents, mut ends): Chains,
+    side_nodes: &[u32],
+    node_level: &[u32],
+    split_long_after: &dyn Fn(usize, u32) -> bool,
+) -> Chains {
+    let mut place = vec![(NONE, 0u32); node_level.len()];
+    for (b, chain) in chains.iter().enumerate() {
+        for (i, &d) in chain.iter().enumerate() {
+            place[d as usize] = (b as u32, i as u32);
+        }
+    }
+    let mut ended_by = vec![NONE; side_nodes.len()];
+    for (b, end) in ends.iter().enumerate() {
+        if let Some(j) = *end {
+            ended_by[j] = b as u32;
+        }
+    }
+    // (branch, position on it, outlet) of each outlet passed beside. So is one the front
+    // came to `split_long_after` levels before it split off the branch that ends there (at a
+    // pouch's far wall), and that branch then ends blind.
+    let mut sides: Vec<(u32, u32, usize)> = Vec::new();
+    for (j, &d) in side_nodes.iter().enumerate() {
+        let (b, i) = if d == NONE { (NONE, 0) } else { place[d as usize] };
+        if b == NONE || b == ended_by[j] {
+            continue;
+        }
+        if let Some(other) = chains.get(ended_by[j] as usize) {
+            let gap = node_level[other[0] as usize] - node_level[d as usize];
+            if !split_long_after(j, gap) {
+                continue;
+            }
+            ends[ended_by[j] as usize] = None;
+        }
+        sides.push((b, i, j));
+    }
+    if sides.is_empty() {
+        return (chains, parents, ends);
+    }
+    sides.sort_unstable();
+    let mut children: Vec<Vec<usize>> = vec![Vec::new(); chains.len()];
+    for (c, p) in parents.iter().enumerate() {
+        if let Some(p) = *p {
+            children[p].push(c);
+        }
+    }
+    for on_branch in sides.chunk_by(|x, y| x.0 == y.0) {
+        let b = on_branch[0].0 as usize;
+        let (chain, mut end) = (std::mem::take(&mut chains[b]), ends[b].take());
+        let last = chain.len() - 1;
+        let (mut seg, mut start) = (b, 0);
+        for at in on_branch.chunk_by(|x, y| x.1 == y.1) {
+            let i = at[0].1 as usize;
+            if i == last && at.len() == 1 && children[b].is_empty() && end.is_none() {
+                end = Some(at[0].2);
+                break;
+            }
+            chains[seg] = chain[start..=i].to_vec();
+            for &(_, _, j) in at {
+                chains.push(vec![chain[i]]);
+                parents.push(Some(seg));
+                ends.push(Some(j));
+            }
+            start = i + 1;
+            if start <= last {
+                chains.push(Vec::new());
+                parents.push(Some(seg));
+                ends.push(None);
+                seg = chains.len() - 1;
+            }
+        }
+        if start <= last {
+            chains[seg] = chain[start..].to_vec();
+        }
+        ends[seg] = end;
+        for &c in &children[b] {
+            parents[c] = Some(seg);
+        }
+    }
+    // By first piece (pieces are numbered level by level), a side branch after the branch it
+    // leaves: parents before children.
+    let mut order: Vec<usize> = (0..chains.len()).collect();
+    order.sort_by_key(|&b| chains[b][0]);
+    let mut new_index = vec![0; chains.len()];
+    for (n, &b) in order.iter().enumerate() {
+        new_index[b] = n;
+    }
+    let chains_out = order.iter().map(|&b| std::mem::take(&mut chains[b])).collect();
+    let parents_out = order.iter().map(|&b| parents[b].map(|p| new_index[p])).collect();
+    let ends_out = order.iter().map(|&b| ends[b]).collect();
+    (chains_out, parents_out, ends_out)
+}
+
 impl FrontTree {
     /// Number of branches.
     pub fn len(&self) -> usize {
         self.chains.len()
+    }
+
+    /// The outlet branch `b` ends at.
+    pub fn ends_at(&self, b: usize) -> Option<usize> {
+        self.ends[b]
     }
 
     /// Branch `b`'s sections (copied out: only a tree needs them one by one).
@@ -458,6 +597,10 @@ fn mean_edge_length(mesh: &Mesh, topology: &Topology, pieces: &Csr<VertexId>) ->
 /// half a tunnel between walls that touched is a stub the cut made, a vessel round a loop is
 /// far longer.
 const CUT_STUB_RADII: f64 = 2.0;
+
+/// Outlet radii between the front's first coming to an outlet and the split of the branch
+/// that ends there, over which the outlet is taken as one in the side of the tube before.
+const OBLIQUE_RIM_RADII: f64 = 3.0;
 
 /// Levels over which the tube's radius at a fork is averaged.
 const TUBE_LEVELS: usize = 16;

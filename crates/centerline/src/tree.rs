@@ -16,6 +16,9 @@ pub struct CenterlineTree {
     pub junctions: Vec<Junction>,
     /// Cycles of the surface (handles) cut to make it a tree.
     pub cycles_cut: usize,
+    /// Whether each branch ends at an opening of the surface (a boundary loop), rather than
+    /// blind (a cap, the far wall of a pouch) or where its children start.
+    pub open_ends: Vec<bool>,
 }
 
 /// A point where a branch ends and its children start.
@@ -38,7 +41,8 @@ impl CenterlineTree {
     /// A forest of unconnected branches, each a root.
     pub fn roots(branches: Vec<Centerline>) -> Self {
         let parents = vec![None; branches.len()];
-        Self { branches, parents, junctions: Vec::new(), cycles_cut: 0 }
+        let open_ends = vec![false; branches.len()];
+        Self { branches, parents, junctions: Vec::new(), cycles_cut: 0, open_ends }
     }
 
     /// Appends the branches of `other` as further trees of this forest.
@@ -52,6 +56,7 @@ impl CenterlineTree {
             children: j.children.into_iter().map(|c| c + offset).collect(),
         }));
         self.cycles_cut += other.cycles_cut;
+        self.open_ends.extend(other.open_ends);
     }
 
     /// Number of branches.
@@ -70,12 +75,24 @@ impl CenterlineTree {
     }
 
     /// The branches from a root to the leaf farthest from it along the tree, in order: the
-    /// end-to-end path of a tube with side branches. (Of a forest, the longest such path.)
+    /// end-to-end path of a tube with side branches. A leaf at an opening is taken over any
+    /// blind one: an open tube runs between its openings, whatever pouch it has. (Of a forest,
+    /// the longest such path.)
     pub fn trunk(&self) -> Vec<usize> {
         let reach = self.reach();
         (0..self.len())
-            .max_by(|&x, &y| reach[x].total_cmp(&reach[y]))
+            .max_by(|&x, &y| self.farther(&reach, x, y))
             .map_or_else(Vec::new, |leaf| self.path_to(leaf))
+    }
+
+    /// Which of two branch ends a trunk prefers: one at an opening, then the farther.
+    fn farther(&self, reach: &[f64], x: usize, y: usize) -> std::cmp::Ordering {
+        self.ends_open(x).cmp(&self.ends_open(y)).then(reach[x].total_cmp(&reach[y]))
+    }
+
+    /// Whether branch `b` ends at an opening (see [`CenterlineTree::open_ends`]).
+    pub fn ends_open(&self, b: usize) -> bool {
+        self.open_ends.get(b).copied().unwrap_or(false)
     }
 
     /// The branches of [`CenterlineTree::trunk`] joined into one centerline (each junction
@@ -94,13 +111,16 @@ impl CenterlineTree {
         for b in 0..self.len() {
             root[b] = self.parents[b].map_or(b, |p| root[p]);
             let best = &mut farthest[root[b]];
-            if best.is_none_or(|f| reach[b] > reach[f]) {
+            if best.is_none_or(|f| self.farther(&reach, b, f).is_gt()) {
                 *best = Some(b);
             }
         }
-        let branches =
-            farthest.iter().flatten().filter_map(|&leaf| self.joined(&self.path_to(leaf)));
-        CenterlineTree { cycles_cut: self.cycles_cut, ..Self::roots(branches.collect()) }
+        let (branches, open_ends) = farthest
+            .iter()
+            .flatten()
+            .filter_map(|&leaf| Some((self.joined(&self.path_to(leaf))?, self.ends_open(leaf))))
+            .unzip();
+        CenterlineTree { cycles_cut: self.cycles_cut, open_ends, ..Self::roots(branches) }
     }
 
     /// Length along the tree from a root to the end of each branch.
@@ -160,6 +180,7 @@ mod tests {
             parents: vec![None, Some(0), Some(0)],
             junctions: vec![Junction { point: [1.0, 0.0, 0.0], parent: 0, children: vec![1, 2] }],
             cycles_cut: 1,
+            open_ends: vec![false; 3],
         };
         forest.append(CenterlineTree::single(line(&[[9.0, 0.0, 0.0], [9.0, 0.0, 3.0]])));
         let trunks = forest.trunks();

@@ -355,3 +355,91 @@ fn the_inlet_is_numbered_with_the_fins_rims_counted() {
     let d = (0..3).map(|k| (cl[0][0][k] - clean[0][0][k]).powi(2)).sum::<f64>().sqrt();
     assert!(d <= 0.1 * R, "starts {d} from the clean centerline's start");
 }
+
+/// `mesh` less the faces whose centroid lies within `rho` of `centre`, or when a plane is
+/// given, behind the plane through `plane.0` normal to `plane.1` and within `rho` of
+/// `plane.0`.
+fn cut_away(mesh: &Mesh, centre: [f64; 3], rho: f64, plane: Option<([f64; 3], [f64; 3])>) -> Mesh {
+    let mut out = mesh.clone();
+    out.triangles.to_mut().retain(|t| {
+        let c = [0, 1, 2]
+            .map(|k| t.iter().map(|&v| mesh.positions[v as usize][k] as f64).sum::<f64>() / 3.0);
+        let near = (0..3).map(|k| (c[k] - centre[k]).powi(2)).sum::<f64>() < rho * rho;
+        let Some((o, n)) = plane else { return !near };
+        let behind = (0..3).map(|k| (c[k] - o[k]) * n[k]).sum::<f64>() < 0.0;
+        !(behind && distance(c, o) < rho)
+    });
+    out
+}
+
+/// A point of `tube`'s wall beside its truth at the fraction `at` of its length: the mesh
+/// vertex nearest a radius off the axis.
+fn wall_point(tube: &Tube, at: f64) -> [f64; 3] {
+    let truth = &tube.truth;
+    let i = ((truth.len() - 1) as f64 * at) as usize;
+    let (p, q) = (truth.points[i], truth.points[i + 1]);
+    let t = [0, 1, 2].map(|k| q[k] - p[k]);
+    // Off the axis square to the tangent.
+    let side = [t[1], -t[0], 0.0];
+    let len = side.iter().map(|x| x * x).sum::<f64>().sqrt();
+    let target = [0, 1, 2].map(|k| p[k] + truth.radii[i] * side[k] / len);
+    let d = |v: &[f32; 3]| (0..3).map(|k| (v[k] as f64 - target[k]).powi(2)).sum::<f64>();
+    let v = tube.mesh.positions.iter().min_by(|a, b| d(a).total_cmp(&d(b))).unwrap();
+    v.map(f64::from)
+}
+
+fn distance(a: [f64; 3], b: [f64; 3]) -> f64 {
+    (0..3).map(|k| (a[k] - b[k]).powi(2)).sum::<f64>().sqrt()
+}
+
+#[test]
+fn a_side_opening_gets_a_branch_and_the_trunk_runs_between_openings() {
+    // An opening in the side of an open tube, half a radius across, that the front passes
+    // beside without splitting round it.
+    let tube = colon(&params()).unwrap();
+    let (clean, _) = extract(&tube.mesh, "clean_side", &[]);
+    let hole = wall_point(&tube, 0.5);
+    let side = cut_away(&tube.mesh, hole, 0.5 * R, None);
+    let loops = lumen_mesh::Topology::build(&side).unwrap().boundary_loops().len();
+    assert_eq!(loops, 3);
+    let (tree, stdout) = extract(&side, "side", &[]);
+    let to_hole = tree.iter().map(|b| distance(b[b.len() - 1], hole)).fold(f64::INFINITY, f64::min);
+    assert!(to_hole <= 0.25 * R, "{stdout}: no branch ends at the side opening ({to_hole})");
+    // The trunk: inlet to outlet, the clean tube's centerline away from the opening.
+    let (trunk, _) = extract(&side, "side_trunk", &["--trunk"]);
+    assert_eq!(trunk.len(), 1);
+    let far: Vec<[f64; 3]> =
+        trunk[0].iter().copied().filter(|&p| distance(p, hole) > 2.0 * R).collect();
+    let d = far.iter().map(|&p| distance_to_polyline(p, &clean[0])).fold(0.0, f64::max) / R;
+    assert!(d <= 0.1, "the trunk is {d} r from the clean centerline");
+    let ends = (
+        distance(trunk[0][0], clean[0][0]),
+        distance(*trunk[0].last().unwrap(), *clean[0].last().unwrap()),
+    );
+    assert!(ends.0.max(ends.1) <= 0.1 * R, "the trunk's ends moved {ends:?}");
+
+    // A pouch: the tube open at its start and closed at its far end, with openings in its
+    // side half way and a fifth of its length before that end (a caecum, its ileocaecal
+    // valve and its appendix orifice). Each opening ends a branch, and the trunk runs to the
+    // farther one, not on to the blind end.
+    let closed = closed_colon(&params()).unwrap();
+    let truth = &closed.truth;
+    let (p0, p1) = (truth.points[0], truth.points[1]);
+    let start = (p0, [0, 1, 2].map(|k| p1[k] - p0[k]));
+    let holes = [wall_point(&closed, 0.5), wall_point(&closed, 0.8)];
+    let mut pouch = cut_away(&closed.mesh, p0, 3.0 * R, Some(start));
+    for hole in holes {
+        pouch = cut_away(&pouch, hole, 0.5 * R, None);
+    }
+    assert_eq!(lumen_mesh::Topology::build(&pouch).unwrap().boundary_loops().len(), 3);
+    let (tree, stdout) = extract(&pouch, "pouch", &[]);
+    for hole in holes {
+        let to_hole =
+            tree.iter().map(|b| distance(b[b.len() - 1], hole)).fold(f64::INFINITY, f64::min);
+        assert!(to_hole <= 0.25 * R, "{stdout}: no branch ends at {hole:?} ({to_hole})");
+    }
+    let (trunk, stdout) = extract(&pouch, "pouch_trunk", &["--trunk"]);
+    let end = *trunk[0].last().unwrap();
+    let d = distance(end, holes[1]) / R;
+    assert!(d <= 0.25, "{stdout}: the trunk ends {d} r from the far opening");
+}

@@ -952,6 +952,7 @@ fn small_tree() -> CenterlineTree {
             children: vec![1],
         }],
         cycles_cut: 0,
+        open_ends: vec![false, true],
     }
 }
 

@@ -246,6 +246,7 @@ pub fn tree_to_dict<'py>(py: Python<'py>, tree: &CenterlineTree) -> PyResult<Bou
     d.set_item("junctions", junctions)?;
     d.set_item("method", tree.branches.first().map_or("none", |cl| cl.method.name()))?;
     d.set_item("cycles_cut", tree.cycles_cut)?;
+    d.set_item("open_ends", tree.open_ends.clone())?;
     Ok(d)
 }
 
@@ -302,5 +303,6 @@ pub fn tree_from_dict(d: &Bound<'_, PyDict>) -> PyResult<CenterlineTree> {
             .map(|(point, parent, children)| Junction { point, parent, children })
             .collect(),
         cycles_cut: get("cycles_cut")?.extract()?,
+        open_ends: get("open_ends")?.extract()?,
     })
 }

@@ -96,8 +96,9 @@ pub struct Args {
     #[arg(long, conflicts_with = "largest")]
     chain: bool,
     /// Of a branching result, keep only the trunk: the path from the inlet to the farthest
-    /// branch end, as one branch (one per piece). For a tube that is not meant to branch but
-    /// whose side pouches or touching loops split the front, such as a closed bowel.
+    /// opening (boundary loop), or of a surface with none the farthest branch end, as one
+    /// branch (one per piece). For a tube that is not meant to branch but whose side pouches
+    /// or touching loops split the front, such as a closed bowel.
     #[arg(long)]
     trunk: bool,
     #[command(flatten)]
