@@ -283,3 +283,60 @@ fn batch_over_the_real_surfaces_reports_each() {
         assert!(std::path::Path::new(row["output"].as_str().unwrap()).exists());
     }
 }
+
+/// The tool-independent measure: each midline point's radius is the median distance
+/// of the surface vertices nearest it; it is covered when `line` passes within half that.
+fn midline_coverage(mesh: &lumen_mesh::Mesh, midline: &[DVec3], line: &[DVec3]) -> f64 {
+    let mut nearest: Vec<Vec<f64>> = vec![Vec::new(); midline.len()];
+    for p in mesh.positions.iter().map(|p| DVec3::from(p.map(f64::from))) {
+        let (k, d) = midline
+            .iter()
+            .map(|m| m.distance(p))
+            .enumerate()
+            .min_by(|a, b| a.1.total_cmp(&b.1))
+            .unwrap();
+        nearest[k].push(d);
+    }
+    let polyline = [line.iter().map(|p| (p.to_array(), 0.0)).collect::<Vec<_>>()];
+    let mut covered = 0;
+    for (m, ds) in midline.iter().zip(&mut nearest) {
+        ds.sort_by(f64::total_cmp);
+        // A point no vertex is nearest to is judged on no radius: not covered.
+        let r = ds.get(ds.len() / 2).copied().unwrap_or(0.0);
+        covered += usize::from(nearest_on(&polyline, m.to_array()).0 <= 0.5 * r);
+    }
+    covered as f64 / midline.len() as f64
+}
+
+/// GCA 00060's caecum: a wide pouch with three openings, its inlet (the cut to the ascending
+/// colon), the ileocaecal valve and the appendix orifice. The front passes beside the orifice
+/// without splitting round it; the trunk must still run from the inlet to the orifice, as the
+/// authors' midline does, inside the surface.
+#[test]
+fn the_caecums_trunk_runs_from_its_inlet_to_the_appendix_orifice() {
+    let (Some(surface), Some(path)) =
+        (real("gca00060/large-intestine-ICVc-AO.vtk"), real("gca00060/large_intestine_path.jsn"))
+    else {
+        return;
+    };
+    // The caecum's stretch of the midline (shared/data/real/README.md).
+    let midline: Vec<DVec3> = lumen_test_fixtures::midline(&path).unwrap()[1548..=1608]
+        .iter()
+        .map(|&p| DVec3::from(p))
+        .collect();
+    let mesh = lumen_io::read_mesh(&surface).unwrap();
+    let options = lumen_pipeline::ExtractOptions { trunk: true, ..Default::default() };
+    let tree = lumen_pipeline::extract(&mesh, &options).unwrap().tree;
+    assert_eq!(tree.branches.len(), 1);
+    let line: Vec<DVec3> = tree.branches[0].points.iter().map(|&p| DVec3::from(p)).collect();
+    let covered = midline_coverage(&mesh, &midline, &line);
+    assert!(covered >= 0.97, "{covered} of the midline covered");
+    // Every segment inside, sampled at tenths (its ends are on the openings' caps).
+    let inside = Inside::new(&mesh);
+    for (i, w) in line.windows(2).enumerate() {
+        for t in 1..10 {
+            let p = w[0].lerp(w[1], t as f64 / 10.0);
+            assert!(inside.contains(p), "segment {i} leaves the surface at {p}");
+        }
+    }
+}
