@@ -293,7 +293,8 @@ impl Pieces {
     }
 
     /// The outlet each node ends (`NONE`: none): for each loop, the last piece touching it
-    /// of those `allowed`; that piece for each loop; and how many loops no piece touches.
+    /// of those `allowed`; that piece and the first level touching it, for each loop; and how
+    /// many loops no piece touches.
     fn outlets(
         &self,
         topology: &Topology,
@@ -480,7 +481,7 @@ fn with_side_outlets(
             continue;
         }
         if let Some(other) = chains.get(ended_by[j] as usize) {
-            let gap = node_level[other[0] as usize] - node_level[d as usize];
+            let gap = node_level[other[0] as usize].saturating_sub(node_level[d as usize]);
             if !split_long_after(j, gap) {
                 continue;
             }

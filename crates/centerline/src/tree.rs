@@ -196,5 +196,16 @@ mod tests {
         assert!((trunks.branches[0].length() - 6.0).abs() < 1e-12);
         assert_eq!(trunks.branches[1], forest.branches[3]);
         assert_eq!(forest.trunk(), vec![0, 2]);
+
+        // The short child ending at an opening: the trunk goes there, past the longer blind
+        // one, and says it ends open.
+        forest.open_ends[1] = true;
+        assert_eq!(forest.trunk(), vec![0, 1]);
+        let trunks = forest.trunks();
+        assert_eq!(
+            trunks.branches[0].points,
+            vec![[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [1.0, 2.0, 0.0]]
+        );
+        assert_eq!(trunks.open_ends, vec![true, false]);
     }
 }
