@@ -136,7 +136,10 @@ pub(crate) fn join(parent: &mut RawLine, children: &mut [&mut RawLine], j: DVec3
 
 /// How many of a branch's points to keep, counted from its far end: its junction end
 /// (`at_end`: the last point, else the first) goes, and so does each point from there on
-/// while it is near `j`, on the wrong side of it (a child: near the fork) or across the fork.
+/// while it is near `j`, on the wrong side of it near the fork, or across the fork. (On the
+/// wrong side but farther from `j` than the split and a radius is the tube itself: a parent
+/// whose junction its axes put off to one side lost every point, and its line became one
+/// chord, 99 mm long on GCA 00090's small intestine at 16 times its triangles.)
 fn trimmed(
     line: &RawLine,
     j: DVec3,
@@ -151,7 +154,7 @@ fn trimmed(
     for i in inner_from(n, at_end) {
         let p = line.points[i];
         let d = p.distance(j);
-        let behind = !on_side(p) && (at_end || d < reach + median_r);
+        let behind = !on_side(p) && d < reach + median_r;
         if d < near || behind || line.radii[i] > WIDE * median_r {
             dropped += 1;
         } else {
@@ -212,4 +215,36 @@ fn median(mut v: Vec<f64>) -> f64 {
     }
     v.sort_by(f64::total_cmp);
     v[v.len() / 2]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A straight line along x, radius 5, every 2.
+    fn line(n: usize) -> RawLine {
+        RawLine {
+            points: (0..n).map(|i| DVec3::new(2.0 * i as f64, 0.0, 0.0)).collect(),
+            radii: vec![5.0; n],
+            areas: vec![0.0; n],
+            walls: vec![Vec::new(); n],
+            normals: vec![DVec3::ZERO; n],
+            crescents: Vec::new(),
+        }
+    }
+
+    #[test]
+    fn a_branch_keeps_its_points_beyond_the_forks_reach_whatever_side_they_are_on() {
+        let parent = line(51);
+        // A junction 10 off the split at x = 100: every point counts as on the wrong side.
+        let j = DVec3::new(100.0, 10.0, 0.0);
+        let kept = trimmed(&parent, j, 10.0, true, |_| false);
+        // Those within the split's reach and a radius (15) of j go, the rest stay.
+        let far = (0..51).filter(|&i| parent.points[i].distance(j) >= 15.0).count();
+        assert_eq!(kept, far);
+        assert!(kept > 40);
+        // On the right side, only those nearer than the reach go.
+        let near = (0..51).filter(|&i| parent.points[i].distance(j) >= 10.0).count();
+        assert_eq!(trimmed(&parent, j, 10.0, true, |_| true), near.min(50));
+    }
 }
