@@ -356,18 +356,13 @@ fn the_inlet_is_numbered_with_the_fins_rims_counted() {
     assert!(d <= 0.1 * R, "starts {d} from the clean centerline's start");
 }
 
-/// `mesh` less the faces whose centroid lies within `rho` of `centre`, or when a plane is
-/// given, behind the plane through `plane.0` normal to `plane.1` and within `rho` of
-/// `plane.0`.
-fn cut_away(mesh: &Mesh, centre: [f64; 3], rho: f64, plane: Option<([f64; 3], [f64; 3])>) -> Mesh {
+/// `mesh` less the faces whose centroid `gone` says.
+fn without(mesh: &Mesh, gone: impl Fn([f64; 3]) -> bool) -> Mesh {
     let mut out = mesh.clone();
     out.triangles.to_mut().retain(|t| {
         let c = [0, 1, 2]
             .map(|k| t.iter().map(|&v| mesh.positions[v as usize][k] as f64).sum::<f64>() / 3.0);
-        let near = (0..3).map(|k| (c[k] - centre[k]).powi(2)).sum::<f64>() < rho * rho;
-        let Some((o, n)) = plane else { return !near };
-        let behind = (0..3).map(|k| (c[k] - o[k]) * n[k]).sum::<f64>() < 0.0;
-        !(behind && distance(c, o) < rho)
+        !gone(c)
     });
     out
 }
@@ -399,7 +394,7 @@ fn a_side_opening_gets_a_branch_and_the_trunk_runs_between_openings() {
     let tube = colon(&params()).unwrap();
     let (clean, _) = extract(&tube.mesh, "clean_side", &[]);
     let hole = wall_point(&tube, 0.5);
-    let side = cut_away(&tube.mesh, hole, 0.5 * R, None);
+    let side = without(&tube.mesh, |c| distance(c, hole) < 0.5 * R);
     let loops = lumen_mesh::Topology::build(&side).unwrap().boundary_loops().len();
     assert_eq!(loops, 3);
     let (tree, stdout) = extract(&side, "side", &[]);
@@ -425,12 +420,14 @@ fn a_side_opening_gets_a_branch_and_the_trunk_runs_between_openings() {
     let closed = closed_colon(&params()).unwrap();
     let truth = &closed.truth;
     let (p0, p1) = (truth.points[0], truth.points[1]);
-    let start = (p0, [0, 1, 2].map(|k| p1[k] - p0[k]));
+    let behind_start =
+        |c: [f64; 3]| (0..3).map(|k| (c[k] - p0[k]) * (p1[k] - p0[k])).sum::<f64>() < 0.0;
     let holes = [wall_point(&closed, 0.5), wall_point(&closed, 0.8)];
-    let mut pouch = cut_away(&closed.mesh, p0, 3.0 * R, Some(start));
-    for hole in holes {
-        pouch = cut_away(&pouch, hole, 0.5 * R, None);
-    }
+    // The start's cap off, and the two openings.
+    let pouch = without(&closed.mesh, |c| {
+        (behind_start(c) && distance(c, p0) < 3.0 * R)
+            || holes.iter().any(|&h| distance(c, h) < 0.5 * R)
+    });
     assert_eq!(lumen_mesh::Topology::build(&pouch).unwrap().boundary_loops().len(), 3);
     let (tree, stdout) = extract(&pouch, "pouch", &[]);
     for hole in holes {
