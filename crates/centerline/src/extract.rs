@@ -13,7 +13,7 @@ use crate::far_ends::{far_ends_avoiding, hops};
 use crate::front_tree::{front_tree, FrontTree};
 use crate::holes;
 use crate::junction::{join, junction};
-use crate::planar::{finish, refine, ring, End};
+use crate::planar::{finish, loop_section, refine, ring, End};
 use crate::raw_line::RawLine;
 use crate::sections::sections_avoiding;
 use crate::tree::{CenterlineTree, Junction};
@@ -361,7 +361,7 @@ fn branch_tree(
         })
         .collect();
     let parents = front.parents.clone();
-    let open_ends = (0..front.len()).map(|b| front.ends_at(b).is_some()).collect();
+    let open_ends: Vec<bool> = (0..front.len()).map(|b| front.ends_at(b).is_some()).collect();
     let mut junctions = Vec::new();
     for p in 0..raws.len() {
         let children: Vec<usize> = (0..raws.len()).filter(|&c| parents[c] == Some(p)).collect();
@@ -379,6 +379,11 @@ fn branch_tree(
         }
         junctions.push(Junction { point: point.to_array(), parent: p, children });
     }
+    let (mut parents, mut open_ends) = (parents, open_ends);
+    if !front.sides.is_empty() {
+        let sides = SideBranches { mesh, front: &front, outlets };
+        sides.cut_in(&mut raws, &mut parents, &mut junctions, &mut open_ends);
+    }
     let branches = raws
         .into_par_iter()
         .map(|raw| match method {
@@ -392,6 +397,147 @@ fn branch_tree(
         })
         .collect();
     CenterlineTree { branches, parents, junctions, cycles_cut: front.meetings, open_ends }
+}
+
+/// The branches to the outlets the front passed beside, cut into the lines it did make.
+struct SideBranches<'a> {
+    mesh: &'a Mesh,
+    front: &'a FrontTree,
+    outlets: &'a [&'a [VertexId]],
+}
+
+impl SideBranches<'_> {
+    /// Each side outlet's branch: the line it leaves is split at its point nearest the
+    /// front's piece beside the outlet (the rest, with the line's children, is a new child),
+    /// and the outlet's branch runs from there to the loop's centroid. The lines themselves
+    /// are as they were refined, whole. Renumbered parents first.
+    fn cut_in(
+        &self,
+        raws: &mut Vec<RawLine>,
+        parents: &mut Vec<Option<usize>>,
+        junctions: &mut Vec<Junction>,
+        open_ends: &mut Vec<bool>,
+    ) {
+        // Where on its line each leaves: the point of the polyline nearest the piece's
+        // centroid (segment, fraction); latest first along each line, so that the earlier
+        // ones still find the line's head.
+        let mut at: Vec<(usize, usize, f64, usize)> = self
+            .front
+            .sides
+            .iter()
+            .map(|s| {
+                let c = ring(self.mesh, self.front.piece(s.piece)).0;
+                let pts = &raws[s.branch].points;
+                let on = |i: usize| {
+                    let (a, b) = (pts[i], pts[i + 1]);
+                    let t = ((c - a).dot(b - a) / (b - a).length_squared().max(f64::MIN_POSITIVE))
+                        .clamp(0.0, 1.0);
+                    (i, t, (a + (b - a) * t).distance(c))
+                };
+                let (i, t, _) = (0..pts.len().saturating_sub(1))
+                    .map(on)
+                    .min_by(|x, y| x.2.total_cmp(&y.2))
+                    .unwrap_or((0, 1.0, 0.0));
+                (s.branch, i, t, s.outlet)
+            })
+            .collect();
+        at.sort_by(|x, y| x.0.cmp(&y.0).then(y.1.cmp(&x.1)).then(y.2.total_cmp(&x.2)));
+        for (b, i, t, j) in at {
+            let line = &mut raws[b];
+            if line.points.len() < 2 {
+                continue;
+            }
+            // The point itself, put on the line where it falls between two.
+            let k = if t < 1e-9 && i > 0 {
+                i
+            } else if t > 1.0 - 1e-9 || i == 0 && t < 1e-9 {
+                i + 1
+            } else {
+                let lerp = |x: f64, y: f64| x + (y - x) * t;
+                let p = line.points[i].lerp(line.points[i + 1], t);
+                let (r, a) = (
+                    lerp(line.radii[i], line.radii[i + 1]),
+                    lerp(line.areas[i], line.areas[i + 1]),
+                );
+                let w = line.walls[if t < 0.5 { i } else { i + 1 }].clone();
+                line.points.insert(i + 1, p);
+                line.radii.insert(i + 1, r);
+                line.areas.insert(i + 1, a);
+                line.walls.insert(i + 1, w);
+                line.normals.insert(i + 1, DVec3::ZERO);
+                i + 1
+            };
+            let n = raws[b].points.len();
+            if k + 1 < n {
+                let head = &mut raws[b];
+                let tail = RawLine {
+                    points: head.points.split_off(k),
+                    radii: head.radii.split_off(k),
+                    areas: head.areas.split_off(k),
+                    walls: head.walls.split_off(k),
+                    normals: head.normals.split_off(k),
+                    // Each line finds its own by position.
+                    crescents: head.crescents.clone(),
+                };
+                // The split point ends the head and starts the tail.
+                let (p, r, a, w) =
+                    (tail.points[0], tail.radii[0], tail.areas[0], tail.walls[0].clone());
+                head.points.push(p);
+                head.radii.push(r);
+                head.areas.push(a);
+                head.walls.push(w);
+                head.normals.push(DVec3::ZERO);
+                let t = raws.len();
+                raws.push(tail);
+                parents.iter_mut().filter(|q| **q == Some(b)).for_each(|q| *q = Some(t));
+                junctions.iter_mut().filter(|jn| jn.parent == b).for_each(|jn| jn.parent = t);
+                parents.push(Some(b));
+                let open = std::mem::replace(&mut open_ends[b], false);
+                open_ends.push(open);
+                junctions.push(Junction { point: p.to_array(), parent: b, children: vec![t] });
+            }
+            let head = &raws[b];
+            let last = head.points.len() - 1;
+            let (c, r, a) = loop_section(self.mesh, self.outlets[j]);
+            let side = RawLine {
+                points: vec![head.points[last], c],
+                radii: vec![head.radii[last], r],
+                areas: vec![head.areas[last], a],
+                walls: vec![head.walls[last].clone(), self.outlets[j].to_vec()],
+                normals: vec![DVec3::ZERO; 2],
+                crescents: Vec::new(),
+            };
+            let s = raws.len();
+            let point = side.points[0].to_array();
+            raws.push(side);
+            parents.push(Some(b));
+            open_ends.push(true);
+            match junctions.iter_mut().find(|jn| jn.parent == b) {
+                Some(jn) => jn.children.push(s),
+                None => junctions.push(Junction { point, parent: b, children: vec![s] }),
+            }
+        }
+        // Parents before children: breadth first from the roots.
+        let mut order: Vec<usize> = (0..raws.len()).filter(|&b| parents[b].is_none()).collect();
+        let mut next = 0;
+        while next < order.len() {
+            let b = order[next];
+            order.extend((0..raws.len()).filter(|&c| parents[c] == Some(b)));
+            next += 1;
+        }
+        let mut index = vec![0; raws.len()];
+        for (i, &b) in order.iter().enumerate() {
+            index[b] = i;
+        }
+        let mut old: Vec<Option<RawLine>> = raws.drain(..).map(Some).collect();
+        raws.extend(order.iter().map(|&b| old[b].take().expect("each once")));
+        *parents = order.iter().map(|&b| parents[b].map(|p| index[p])).collect();
+        *open_ends = order.iter().map(|&b| open_ends[b]).collect();
+        for jn in junctions.iter_mut() {
+            jn.parent = index[jn.parent];
+            jn.children.iter_mut().for_each(|c| *c = index[*c]);
+        }
+    }
 }
 
 /// The boundary loop `choice` names.

@@ -31,6 +31,8 @@ pub(crate) struct FrontTree {
     pub parents: Vec<Option<usize>>,
     /// The outlet each branch ends at.
     ends: Vec<Option<usize>>,
+    /// Outlets the front passed beside rather than ended at, in the order of their branches.
+    pub sides: Vec<Side>,
     /// Pieces touching two of the level before.
     pub meetings: usize,
     /// The vertices of each cycle's narrowest piece ([`narrowest_cuts`]): taking them out of
@@ -94,6 +96,7 @@ pub(crate) fn front_tree(
         .filter(|&d| keep[d] && second_parent[d] != NONE && keep[second_parent[d] as usize])
         .count();
     let mut chains = branches(&parent, &keep, &outlet_of);
+    let mut sides = Vec::new();
     if outlets.len() > 1 {
         // An outlet the front passes beside gets its branch from where the front first came
         // to it: the last piece there is past it, and in a pouch, round which the front wraps
@@ -118,10 +121,19 @@ pub(crate) fn front_tree(
             let hop = *hop.get_or_init(|| mean_edge_length(mesh, topology, &graph.pieces));
             gap as f64 * hop > OBLIQUE_RIM_RADII * ring(mesh, outlets[j]).1
         };
-        chains = with_side_outlets(chains, &side_nodes, &graph.node_level, &long);
+        (chains, sides) = side_outlets(chains, &side_nodes, &graph.node_level, &long);
     }
     let (chains, parents, ends) = chains;
-    FrontTree { pieces: graph.pieces, chains, parents, ends, meetings, cuts, unreached_outlets }
+    FrontTree {
+        pieces: graph.pieces,
+        chains,
+        parents,
+        ends,
+        sides,
+        meetings,
+        cuts,
+        unreached_outlets,
+    }
 }
 
 /// The front's levels as runs of its queue: level `k` is `queue[offsets[k]..offsets[k + 1]]`.
@@ -447,18 +459,28 @@ fn branches(parent: &[u32], keep: &[bool], outlet_of: &[u32]) -> Chains {
     (branch_nodes, branch_parent, ends)
 }
 
-/// `chains` with a branch of its own to each outlet the front passed beside rather than
-/// ended at (an opening in the side of a tube or a pouch, round which the front never
-/// splits): the branch ends at the piece `side_nodes` gives for the outlet, its rest continues
-/// as a child, and the outlet's branch, that piece then the loop, is another child. A leaf
-/// that reaches no outlet but whose last piece is beside one outlet ends there instead.
-/// Renumbered parents first, as [`branches`] numbers them. Linear in the pieces.
-fn with_side_outlets(
-    (mut chains, mut parents, mut ends): Chains,
+/// An outlet the front passed beside: its branch leaves `branch` where the line is nearest the
+/// front's piece `piece`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Side {
+    pub branch: usize,
+    pub piece: u32,
+    pub outlet: usize,
+}
+
+/// The outlets the front passed beside rather than ended at (an opening in the side of a tube
+/// or a pouch, round which the front never splits), each with the piece `side_nodes` gives
+/// for it and the branch that piece is on. So is one the front came to `split_long_after`
+/// levels before it split off the branch that ends there (at a pouch's far wall), and that
+/// branch then ends blind. A leaf that reaches no outlet but whose last piece is beside one
+/// ends there instead. The chains are not split: each is refined whole, and the outlet's
+/// branch is cut into the line afterwards.
+fn side_outlets(
+    (chains, parents, mut ends): Chains,
     side_nodes: &[u32],
     node_level: &[u32],
     split_long_after: &dyn Fn(usize, u32) -> bool,
-) -> Chains {
+) -> (Chains, Vec<Side>) {
     let mut place = vec![(NONE, 0u32); node_level.len()];
     for (b, chain) in chains.iter().enumerate() {
         for (i, &d) in chain.iter().enumerate() {
@@ -471,10 +493,9 @@ fn with_side_outlets(
             ended_by[j] = b as u32;
         }
     }
-    // (branch, position on it, outlet) of each outlet passed beside. So is one the front
-    // came to `split_long_after` levels before it split off the branch that ends there (at a
-    // pouch's far wall), and that branch then ends blind.
-    let mut sides: Vec<(u32, u32, usize)> = Vec::new();
+    let mut has_children = vec![false; chains.len()];
+    parents.iter().flatten().for_each(|&p| has_children[p] = true);
+    let mut sides = Vec::new();
     for (j, &d) in side_nodes.iter().enumerate() {
         let (b, i) = if d == NONE { (NONE, 0) } else { place[d as usize] };
         if b == NONE || b == ended_by[j] {
@@ -487,63 +508,15 @@ fn with_side_outlets(
             }
             ends[ended_by[j] as usize] = None;
         }
-        sides.push((b, i, j));
-    }
-    if sides.is_empty() {
-        return (chains, parents, ends);
-    }
-    sides.sort_unstable();
-    let mut children: Vec<Vec<usize>> = vec![Vec::new(); chains.len()];
-    for (c, p) in parents.iter().enumerate() {
-        if let Some(p) = *p {
-            children[p].push(c);
+        let b = b as usize;
+        if i as usize + 1 == chains[b].len() && !has_children[b] && ends[b].is_none() {
+            ends[b] = Some(j);
+        } else {
+            sides.push(Side { branch: b, piece: d, outlet: j });
         }
     }
-    for on_branch in sides.chunk_by(|x, y| x.0 == y.0) {
-        let b = on_branch[0].0 as usize;
-        let (chain, mut end) = (std::mem::take(&mut chains[b]), ends[b].take());
-        let last = chain.len() - 1;
-        let (mut seg, mut start) = (b, 0);
-        for at in on_branch.chunk_by(|x, y| x.1 == y.1) {
-            let i = at[0].1 as usize;
-            if i == last && at.len() == 1 && children[b].is_empty() && end.is_none() {
-                end = Some(at[0].2);
-                break;
-            }
-            chains[seg] = chain[start..=i].to_vec();
-            for &(_, _, j) in at {
-                chains.push(vec![chain[i]]);
-                parents.push(Some(seg));
-                ends.push(Some(j));
-            }
-            start = i + 1;
-            if start <= last {
-                chains.push(Vec::new());
-                parents.push(Some(seg));
-                ends.push(None);
-                seg = chains.len() - 1;
-            }
-        }
-        if start <= last {
-            chains[seg] = chain[start..].to_vec();
-        }
-        ends[seg] = end;
-        for &c in &children[b] {
-            parents[c] = Some(seg);
-        }
-    }
-    // By first piece (pieces are numbered level by level), a side branch after the branch it
-    // leaves: parents before children.
-    let mut order: Vec<usize> = (0..chains.len()).collect();
-    order.sort_by_key(|&b| chains[b][0]);
-    let mut new_index = vec![0; chains.len()];
-    for (n, &b) in order.iter().enumerate() {
-        new_index[b] = n;
-    }
-    let chains_out = order.iter().map(|&b| std::mem::take(&mut chains[b])).collect();
-    let parents_out = order.iter().map(|&b| parents[b].map(|p| new_index[p])).collect();
-    let ends_out = order.iter().map(|&b| ends[b]).collect();
-    (chains_out, parents_out, ends_out)
+    sides.sort_by_key(|s| s.branch);
+    ((chains, parents, ends), sides)
 }
 
 impl FrontTree {
@@ -555,6 +528,11 @@ impl FrontTree {
     /// The outlet branch `b` ends at.
     pub fn ends_at(&self, b: usize) -> Option<usize> {
         self.ends[b]
+    }
+
+    /// The vertices of piece `d`.
+    pub fn piece(&self, d: u32) -> &[VertexId] {
+        self.pieces.group(d as usize)
     }
 
     /// Branch `b`'s sections (copied out: only a tree needs them one by one).

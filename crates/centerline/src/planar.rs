@@ -404,7 +404,7 @@ pub(crate) fn ring(mesh: &Mesh, vs: &[VertexId]) -> (DVec3, f64) {
 }
 
 /// Centroid, mean radius and area of a boundary loop, as a polygon in its mean plane.
-fn loop_section(mesh: &Mesh, lp: &[VertexId]) -> (DVec3, f64, f64) {
+pub(crate) fn loop_section(mesh: &Mesh, lp: &[VertexId]) -> (DVec3, f64, f64) {
     let pts: Vec<DVec3> =
         lp.iter().map(|&v| DVec3::from(mesh.position(v).map(f64::from))).collect();
     let mean = pts.iter().copied().sum::<DVec3>() / pts.len() as f64;

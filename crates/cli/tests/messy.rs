@@ -400,12 +400,10 @@ fn a_side_opening_gets_a_branch_and_the_trunk_runs_between_openings() {
     let (tree, stdout) = extract(&side, "side", &[]);
     let to_hole = tree.iter().map(|b| distance(b[b.len() - 1], hole)).fold(f64::INFINITY, f64::min);
     assert!(to_hole <= 0.25 * R, "{stdout}: no branch ends at the side opening ({to_hole})");
-    // The trunk: inlet to outlet, the clean tube's centerline away from the opening.
+    // The trunk: inlet to outlet, the clean tube's centerline, beside the opening too.
     let (trunk, _) = extract(&side, "side_trunk", &["--trunk"]);
     assert_eq!(trunk.len(), 1);
-    let far: Vec<[f64; 3]> =
-        trunk[0].iter().copied().filter(|&p| distance(p, hole) > 2.0 * R).collect();
-    let d = far.iter().map(|&p| distance_to_polyline(p, &clean[0])).fold(0.0, f64::max) / R;
+    let d = trunk[0].iter().map(|&p| distance_to_polyline(p, &clean[0])).fold(0.0, f64::max) / R;
     assert!(d <= 0.1, "the trunk is {d} r from the clean centerline");
     let ends = (
         distance(trunk[0][0], clean[0][0]),
