@@ -518,11 +518,17 @@ impl SideBranches<'_> {
             }
         }
         // Parents before children: breadth first from the roots.
+        let mut children = vec![Vec::new(); raws.len()];
+        for (c, p) in parents.iter().enumerate() {
+            if let Some(p) = *p {
+                children[p].push(c);
+            }
+        }
         let mut order: Vec<usize> = (0..raws.len()).filter(|&b| parents[b].is_none()).collect();
         let mut next = 0;
         while next < order.len() {
             let b = order[next];
-            order.extend((0..raws.len()).filter(|&c| parents[c] == Some(b)));
+            order.extend_from_slice(&children[b]);
             next += 1;
         }
         let mut index = vec![0; raws.len()];
