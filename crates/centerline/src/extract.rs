@@ -360,8 +360,8 @@ fn branch_tree(
             }
         })
         .collect();
-    let parents = front.parents.clone();
-    let open_ends: Vec<bool> = (0..front.len()).map(|b| front.ends_at(b).is_some()).collect();
+    let mut parents = front.parents.clone();
+    let mut open_ends: Vec<bool> = (0..front.len()).map(|b| front.ends_at(b).is_some()).collect();
     let mut junctions = Vec::new();
     for p in 0..raws.len() {
         let children: Vec<usize> = (0..raws.len()).filter(|&c| parents[c] == Some(p)).collect();
@@ -379,7 +379,6 @@ fn branch_tree(
         }
         junctions.push(Junction { point: point.to_array(), parent: p, children });
     }
-    let (mut parents, mut open_ends) = (parents, open_ends);
     if !front.sides.is_empty() {
         let sides = SideBranches { mesh, front: &front, outlets };
         sides.cut_in(&mut raws, &mut parents, &mut junctions, &mut open_ends);
@@ -460,33 +459,16 @@ impl SideBranches<'_> {
                     lerp(line.areas[i], line.areas[i + 1]),
                 );
                 let w = line.walls[if t < 0.5 { i } else { i + 1 }].clone();
-                line.points.insert(i + 1, p);
-                line.radii.insert(i + 1, r);
-                line.areas.insert(i + 1, a);
-                line.walls.insert(i + 1, w);
-                line.normals.insert(i + 1, DVec3::ZERO);
+                line.insert(i + 1, p, r, a, w);
                 i + 1
             };
             let n = raws[b].points.len();
             if k + 1 < n {
                 let head = &mut raws[b];
-                let tail = RawLine {
-                    points: head.points.split_off(k),
-                    radii: head.radii.split_off(k),
-                    areas: head.areas.split_off(k),
-                    walls: head.walls.split_off(k),
-                    normals: head.normals.split_off(k),
-                    // Each line finds its own by position.
-                    crescents: head.crescents.clone(),
-                };
+                let tail = head.split_off(k);
                 // The split point ends the head and starts the tail.
-                let (p, r, a, w) =
-                    (tail.points[0], tail.radii[0], tail.areas[0], tail.walls[0].clone());
-                head.points.push(p);
-                head.radii.push(r);
-                head.areas.push(a);
-                head.walls.push(w);
-                head.normals.push(DVec3::ZERO);
+                let p = tail.points[0];
+                head.insert(k, p, tail.radii[0], tail.areas[0], tail.walls[0].clone());
                 let t = raws.len();
                 raws.push(tail);
                 parents.iter_mut().filter(|q| **q == Some(b)).for_each(|q| *q = Some(t));

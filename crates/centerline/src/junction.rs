@@ -111,11 +111,7 @@ pub(crate) fn join(parent: &mut RawLine, children: &mut [&mut RawLine], j: DVec3
     truncate(parent, 0..kept);
     let r = parent.radii.last().copied().unwrap_or(0.0);
     let area = parent.areas.last().copied().unwrap_or(0.0);
-    parent.points.push(j);
-    parent.radii.push(r);
-    parent.areas.push(area);
-    parent.walls.push(seeds.clone());
-    parent.normals.push(DVec3::ZERO);
+    parent.insert(parent.points.len(), j, r, area, seeds.clone());
     untilted(parent);
     for child in children.iter_mut() {
         let n = child.points.len();
@@ -125,11 +121,7 @@ pub(crate) fn join(parent: &mut RawLine, children: &mut [&mut RawLine], j: DVec3
         truncate(child, dropped..n);
         let r = child.radii.first().copied().unwrap_or(0.0);
         let area = child.areas.first().copied().unwrap_or(0.0);
-        child.points.insert(0, j);
-        child.radii.insert(0, r);
-        child.areas.insert(0, area);
-        child.walls.insert(0, seeds.clone());
-        child.normals.insert(0, DVec3::ZERO);
+        child.insert(0, j, r, area, seeds.clone());
         untilted(child);
     }
 }

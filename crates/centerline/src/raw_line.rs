@@ -19,3 +19,27 @@ pub(crate) struct RawLine {
     /// puts the pole in its place. (The junctions' axes are fitted to the centroids.)
     pub crescents: Vec<(DVec3, DVec3)>,
 }
+
+impl RawLine {
+    /// Puts a point at `i` with its radius, section area and wall seeds, and no cut normal.
+    pub fn insert(&mut self, i: usize, point: DVec3, radius: f64, area: f64, wall: Vec<VertexId>) {
+        self.points.insert(i, point);
+        self.radii.insert(i, radius);
+        self.areas.insert(i, area);
+        self.walls.insert(i, wall);
+        self.normals.insert(i, DVec3::ZERO);
+    }
+
+    /// The points from `k` on, taken off this line (the crescents go to both: each line
+    /// finds its own by position).
+    pub fn split_off(&mut self, k: usize) -> RawLine {
+        RawLine {
+            points: self.points.split_off(k),
+            radii: self.radii.split_off(k),
+            areas: self.areas.split_off(k),
+            walls: self.walls.split_off(k),
+            normals: self.normals.split_off(k),
+            crescents: self.crescents.clone(),
+        }
+    }
+}
