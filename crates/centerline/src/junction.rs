@@ -128,10 +128,12 @@ pub(crate) fn join(parent: &mut RawLine, children: &mut [&mut RawLine], j: DVec3
 
 /// How many of a branch's points to keep, counted from its far end: its junction end
 /// (`at_end`: the last point, else the first) goes, and so does each point from there on
-/// while it is near `j`, on the wrong side of it near the fork, or across the fork. (On the
-/// wrong side but farther from `j` than the split and a radius is the tube itself: a parent
-/// whose junction its axes put off to one side lost every point, and its line became one
-/// chord, 99 mm long on GCA 00090's small intestine at 16 times its triangles.)
+/// while it is near `j`, on the wrong side of it near the fork, or across the fork (wider
+/// than the branch and reaching `j`). (On the wrong side but farther from `j` than the split
+/// and a radius is the tube itself: a parent whose junction its axes put off to one side lost
+/// every point, and its line became one chord, 99 mm long on GCA 00090's small intestine at
+/// 16 times its triangles. Wide but not reaching `j` is the tube too: a colon's ascending
+/// part, wider than its median, went whole at the caecum's fork.)
 fn trimmed(
     line: &RawLine,
     j: DVec3,
@@ -147,7 +149,9 @@ fn trimmed(
         let p = line.points[i];
         let d = p.distance(j);
         let behind = !on_side(p) && d < reach + median_r;
-        if d < near || behind || line.radii[i] > WIDE * median_r {
+        // A section wider than the branch spans the fork only where it reaches it.
+        let wide = line.radii[i] > WIDE * median_r && d < reach + line.radii[i];
+        if d < near || behind || wide {
             dropped += 1;
         } else {
             break;
@@ -238,5 +242,19 @@ mod tests {
         // On the right side, only those nearer than the reach go.
         let near = (0..51).filter(|&i| parent.points[i].distance(j) >= 10.0).count();
         assert_eq!(trimmed(&parent, j, 10.0, true, |_| true), near.min(50));
+    }
+
+    #[test]
+    fn a_wide_stretch_before_a_fork_is_trimmed_only_where_it_reaches_the_fork() {
+        // The last 20 points of 51 are twice the branch's median radius (a caecum at the end
+        // of a colon); the fork is at the last point.
+        let mut parent = line(51);
+        parent.radii[31..].fill(10.0);
+        let j = parent.points[50];
+        let kept = trimmed(&parent, j, 0.0, true, |_| true);
+        // Only the wide points whose section reaches j (within their radius of it) go.
+        let reaching = (31..51).filter(|&i| parent.points[i].distance(j) < 10.0).count();
+        assert_eq!(kept, 51 - reaching.max(1));
+        assert!(kept > 40, "{kept}");
     }
 }

@@ -340,3 +340,25 @@ fn the_caecums_trunk_runs_from_its_inlet_to_the_appendix_orifice() {
         }
     }
 }
+
+/// A closed surface's direction is the far end the search happens to find first, so the
+/// trunk must come out as well from either end. From the anus, GCA 00090's large
+/// intestine's trunk once lost its whole ascending colon: its sections (25-30 mm) are wider
+/// than the line's median, and the fork in the caecum trimmed every such point back.
+#[test]
+fn the_large_intestines_trunk_covers_its_midline_from_either_end() {
+    let (Some(surface), Some(midline)) =
+        (real("gca00090_large_intestine_20k.ply"), midline("gca00090_large_intestine_path.jsn"))
+    else {
+        return;
+    };
+    let mesh = lumen_io::read_mesh(&surface).unwrap();
+    for reverse in [false, true] {
+        let options = lumen_pipeline::ExtractOptions { trunk: true, reverse, ..Default::default() };
+        let tree = lumen_pipeline::extract(&mesh, &options).unwrap().tree;
+        let line: Vec<DVec3> = tree.branches[0].points.iter().map(|&p| DVec3::from(p)).collect();
+        // Measured: 0.966 and 0.956 (0.749 from the anus before).
+        let covered = midline_coverage(&mesh, &midline, &line);
+        assert!(covered >= 0.95, "reverse {reverse}: {covered} of the midline covered");
+    }
+}
