@@ -72,8 +72,8 @@ def extract(
     - ``inlet``: a boundary loop number (as `lumen info` lists them) or a point (x, y, z):
       the end nearest it. ``reverse`` swaps inlet and outlet.
     - ``trunk``: only the path from the inlet to the farthest opening (or, with none, the
-      farthest end). ``largest``: of a mesh in
-      several pieces, only the largest; ``chain``: the pieces joined end to end.
+      farthest end). ``largest``: of a mesh in several pieces, only the largest; ``chain``:
+      the pieces joined end to end.
     - ``step``: resample at this arc length. ``repair``: weld (``weld_tolerance``), drop
       degenerate and duplicated faces and tiny pieces first.
     - Volumes: ``label`` (a number, a .seg.nrrd segment or a TotalSegmentator class),

@@ -14,6 +14,7 @@ use crate::front_tree::{front_tree, FrontTree};
 use crate::holes;
 use crate::junction::{join, junction};
 use crate::planar::{finish, loop_section, refine, ring, End};
+use crate::plane_cut::segment_fraction;
 use crate::raw_line::RawLine;
 use crate::sections::sections_avoiding;
 use crate::tree::{CenterlineTree, Junction};
@@ -428,10 +429,8 @@ impl SideBranches<'_> {
                 let c = ring(self.mesh, self.front.piece(s.piece)).0;
                 let pts = &raws[s.branch].points;
                 let on = |i: usize| {
-                    let (a, b) = (pts[i], pts[i + 1]);
-                    let t = ((c - a).dot(b - a) / (b - a).length_squared().max(f64::MIN_POSITIVE))
-                        .clamp(0.0, 1.0);
-                    (i, t, (a + (b - a) * t).distance(c))
+                    let t = segment_fraction(c, pts[i], pts[i + 1]);
+                    (i, t, pts[i].lerp(pts[i + 1], t).distance(c))
                 };
                 let (i, t, _) = (0..pts.len().saturating_sub(1))
                     .map(on)
@@ -446,10 +445,11 @@ impl SideBranches<'_> {
             if line.points.len() < 2 {
                 continue;
             }
-            // The point itself, put on the line where it falls between two.
-            let k = if t < 1e-9 && i > 0 {
-                i
-            } else if t > 1.0 - 1e-9 || i == 0 && t < 1e-9 {
+            // The point itself (never the line's first), put on the line where it falls
+            // between two.
+            let k = if t < 1e-9 {
+                i.max(1)
+            } else if t > 1.0 - 1e-9 {
                 i + 1
             } else {
                 let lerp = |x: f64, y: f64| x + (y - x) * t;

@@ -88,7 +88,10 @@ pub(crate) fn front_tree(
         cut.into_iter().map(|d| graph.pieces.group(d as usize).to_vec()).collect()
     };
     let (outlet_of, _, _, unreached_outlets) = graph.outlets(topology, outlets, &|_| true);
-    let keep = graph.kept(mesh, topology, &parent, &outlet_of, blocked);
+    // The mean edge length (a level's step), found once and only where it is asked.
+    let hop = std::cell::OnceCell::new();
+    let hop = || *hop.get_or_init(|| mean_edge_length(mesh, topology, &graph.pieces));
+    let keep = graph.kept(mesh, topology, &parent, &outlet_of, blocked, &hop);
     // A pruned notch may have been the last piece at its outlet: the last kept one ends it.
     let (outlet_of, last_nodes, first_levels, _) =
         graph.outlets(topology, outlets, &|d| keep[d as usize]);
@@ -116,11 +119,8 @@ pub(crate) fn front_tree(
         // Levels are a hop apart. The front meets an oblique outlet's near rim before its far
         // one, up to 2 tan(θ) radii before (3 radii at 56°), so the outlet's branch may part
         // that much after the front came to it; a split later than that is not the outlet's.
-        let hop = std::cell::OnceCell::new();
-        let long = |j: usize, gap: u32| {
-            let hop = *hop.get_or_init(|| mean_edge_length(mesh, topology, &graph.pieces));
-            gap as f64 * hop > OBLIQUE_RIM_RADII * ring(mesh, outlets[j]).1
-        };
+        let long =
+            |j: usize, gap: u32| gap as f64 * hop() > OBLIQUE_RIM_RADII * ring(mesh, outlets[j]).1;
         (chains, sides) = side_outlets(chains, &side_nodes, &graph.node_level, &long);
     }
     let (chains, parents, ends) = chains;
@@ -346,7 +346,8 @@ impl Pieces {
 
     /// Which nodes stay: the root level's, and each child of a kept node that is its only
     /// child, reaches an outlet over `MIN_OUTLET_LEVELS`, or lasts `MIN_LEVELS` levels and
-    /// the tube's radius (`CUT_STUB_RADII` radii where it runs into a cut handle).
+    /// the tube's radius (`CUT_STUB_RADII` radii where it runs into a cut handle), levels
+    /// being `hop` (the mean edge length) apart.
     fn kept(
         &self,
         mesh: &Mesh,
@@ -354,6 +355,7 @@ impl Pieces {
         parent: &[u32],
         outlet_of: &[u32],
         blocked: &[bool],
+        hop: &dyn Fn() -> f64,
     ) -> Vec<bool> {
         let nodes = self.len();
         // Subtree height and whether it reaches an outlet, children before parents.
@@ -390,8 +392,6 @@ impl Pieces {
             }
             sum / count.max(1) as f64
         };
-        let hop = std::cell::OnceCell::new();
-        let hop = || *hop.get_or_init(|| mean_edge_length(mesh, topology, &self.pieces));
         let mut children = vec![0u32; nodes];
         for &p in parent {
             if p != NONE {

@@ -259,9 +259,12 @@ pub(crate) fn radii_about(points: &[DVec3], centroid: DVec3) -> (f64, f64) {
 }
 
 fn segment_distance_sq(p: DVec3, a: DVec3, b: DVec3) -> f64 {
-    let ab = b - a;
-    let t = ((p - a).dot(ab) / ab.length_squared().max(f64::MIN_POSITIVE)).clamp(0.0, 1.0);
-    p.distance_squared(a + ab * t)
+    p.distance_squared(a.lerp(b, segment_fraction(p, a, b)))
+}
+
+/// Where on the segment `a`-`b` the point nearest `p` lies, as a fraction from `a`.
+pub(crate) fn segment_fraction(p: DVec3, a: DVec3, b: DVec3) -> f64 {
+    ((p - a).dot(b - a) / (b - a).length_squared().max(f64::MIN_POSITIVE)).clamp(0.0, 1.0)
 }
 
 #[cfg(test)]

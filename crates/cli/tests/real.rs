@@ -308,6 +308,14 @@ fn midline_coverage(mesh: &lumen_mesh::Mesh, midline: &[DVec3], line: &[DVec3]) 
     covered as f64 / midline.len() as f64
 }
 
+/// The `--trunk` centerline of `mesh`, from its far end with `reverse`.
+fn trunk_line(mesh: &lumen_mesh::Mesh, reverse: bool) -> Vec<DVec3> {
+    let options = lumen_pipeline::ExtractOptions { trunk: true, reverse, ..Default::default() };
+    let tree = lumen_pipeline::extract(mesh, &options).unwrap().tree;
+    assert_eq!(tree.branches.len(), 1);
+    tree.branches[0].points.iter().map(|&p| DVec3::from(p)).collect()
+}
+
 /// GCA 00060's caecum: a wide pouch with three openings, its inlet (the cut to the ascending
 /// colon), the ileocaecal valve and the appendix orifice. The front passes beside the orifice
 /// without splitting round it; the trunk must still run from the inlet to the orifice, as the
@@ -325,10 +333,7 @@ fn the_caecums_trunk_runs_from_its_inlet_to_the_appendix_orifice() {
         .map(|&p| DVec3::from(p))
         .collect();
     let mesh = lumen_io::read_mesh(&surface).unwrap();
-    let options = lumen_pipeline::ExtractOptions { trunk: true, ..Default::default() };
-    let tree = lumen_pipeline::extract(&mesh, &options).unwrap().tree;
-    assert_eq!(tree.branches.len(), 1);
-    let line: Vec<DVec3> = tree.branches[0].points.iter().map(|&p| DVec3::from(p)).collect();
+    let line = trunk_line(&mesh, false);
     let covered = midline_coverage(&mesh, &midline, &line);
     assert!(covered >= 0.97, "{covered} of the midline covered");
     // Every segment inside, sampled at tenths (its ends are on the openings' caps).
@@ -354,11 +359,10 @@ fn the_large_intestines_trunk_covers_its_midline_from_either_end() {
     };
     let mesh = lumen_io::read_mesh(&surface).unwrap();
     for reverse in [false, true] {
-        let options = lumen_pipeline::ExtractOptions { trunk: true, reverse, ..Default::default() };
-        let tree = lumen_pipeline::extract(&mesh, &options).unwrap().tree;
-        let line: Vec<DVec3> = tree.branches[0].points.iter().map(|&p| DVec3::from(p)).collect();
-        // Measured: 0.966 and 0.956 (0.749 from the anus before).
+        let line = trunk_line(&mesh, reverse);
         let covered = midline_coverage(&mesh, &midline, &line);
+        // Measured: 0.960 and 0.952, from the anus 0.745 before. (The shared scorer, which
+        // gives a point no vertex is nearest to its neighbours' radius: 0.966 and 0.956.)
         assert!(covered >= 0.95, "reverse {reverse}: {covered} of the midline covered");
     }
 }
