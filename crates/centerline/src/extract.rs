@@ -16,7 +16,7 @@ use crate::junction::{join, junction};
 use crate::planar::{finish, loop_section, refine, ring, End};
 use crate::plane_cut::segment_fraction;
 use crate::raw_line::RawLine;
-use crate::sections::sections_avoiding;
+use crate::sections::joined_sections;
 use crate::tree::{CenterlineTree, Junction};
 
 /// How to extract a centerline.
@@ -188,7 +188,7 @@ fn extract_as_is(
     let unsupported = || unsupported(mesh, loops, options.method);
     // The ends and the front on the surface less `blocked`.
     let run = |ends: EndSections, outlets: Vec<Vec<VertexId>>, blocked: &[bool]| {
-        let sections = sections_avoiding(mesh, topology, &ends, blocked);
+        let (sections, joins) = joined_sections(mesh, topology, &ends, blocked);
         // The front reaches every vertex on a face exactly when the mesh is one component.
         let on_faces = (0..mesh.vertex_count() as u32).filter(|&v| {
             topology.is_used(VertexId(v)) && !blocked.get(v as usize).copied().unwrap_or(false)
@@ -197,7 +197,7 @@ fn extract_as_is(
             return Err(unsupported());
         }
         let outlet_refs: Vec<&[VertexId]> = outlets.iter().map(Vec::as_slice).collect();
-        let front = front_tree(mesh, topology, &sections, &outlet_refs, blocked);
+        let front = front_tree(mesh, topology, &sections, joins, &outlet_refs, blocked);
         if front.unreached_outlets > 0 {
             return Err(unsupported());
         }
@@ -218,8 +218,8 @@ fn extract_as_is(
         // (Not with several loops: fronts from several outlets meet at every fork.)
         if loops.len() <= 2 {
             let back = EndSections { inlet: ends.outlet.clone(), outlet: ends.inlet.clone() };
-            let s = sections_avoiding(mesh, topology, &back, &[]);
-            let other = front_tree(mesh, topology, &s, &[&back.outlet], &[]).cuts;
+            let (s, joins) = joined_sections(mesh, topology, &back, &[]);
+            let other = front_tree(mesh, topology, &s, joins, &[&back.outlet], &[]).cuts;
             let girth = |cuts: &[Vec<VertexId>]| cuts.iter().map(|c| ring(mesh, c).1).sum::<f64>();
             if other.len() == cuts.len() && girth(&other) < girth(&cuts) {
                 cuts = other;

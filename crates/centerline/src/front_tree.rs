@@ -5,7 +5,9 @@ use rayon::prelude::*;
 
 use crate::cycles::{find, narrowest_cuts};
 use crate::planar::ring;
-use crate::sections::Sections;
+#[cfg(doc)]
+use crate::sections::joined_sections;
+use crate::sections::{Joins, Sections};
 
 /// The sections of one branch of the front, in order from where it starts.
 #[derive(Clone, Debug, PartialEq)]
@@ -59,12 +61,13 @@ const NONE: u32 = u32::MAX;
 /// continues the first one's branch; the other ends. Each such cycle's narrowest piece is
 /// given in `cuts`, for the caller to cut the handle open there and run the front again.
 ///
-/// O(V + E): one pass over every vertex's edges (union-find within its level, the level
-/// before for the parents), the levels in parallel.
+/// O(V + E): the pieces and what each touches in the level before come from the front's own
+/// pass over every vertex's edges (`joins`, from [`joined_sections`]).
 pub(crate) fn front_tree(
     mesh: &Mesh,
     topology: &Topology,
     sections: &Sections,
+    joins: Joins,
     outlets: &[&[VertexId]],
     blocked: &[bool],
 ) -> FrontTree {
@@ -75,7 +78,7 @@ pub(crate) fn front_tree(
         offsets: &csr.offsets()[..=levels],
         queue: &csr.values()[..csr.offsets()[levels] as usize],
     };
-    let (pos, mut dsu, up) = front.join_levels(topology, mesh.vertex_count());
+    let Joins { pos, mut dsu, up } = joins;
     let graph = front.pieces(&mut dsu, pos);
     let (parent, second_parent) = graph.parents(&up);
     let nodes = graph.len();
@@ -142,72 +145,9 @@ struct Front<'a> {
     queue: &'a [VertexId],
 }
 
-/// The union-find roots of every queue position, and for each the lowest and highest
-/// positions it touches in the level before (`NONE`, 0 for none).
-type Joined = (Vec<u32>, Vec<u32>, Vec<(u32, u32)>);
-
 impl Front<'_> {
     fn levels(&self) -> usize {
         self.offsets.len() - 1
-    }
-
-    /// Joins each level's vertices into pieces by the edges within the level, and finds what
-    /// each touches in the level before; returns each vertex's queue position too.
-    fn join_levels(&self, topology: &Topology, vertices: usize) -> Joined {
-        let (offsets, queue, levels) = (self.offsets, self.queue, self.levels());
-        // Everything below is indexed by position in the front's queue, where each level is a
-        // contiguous run: the union-find of a level touches only its own run (it stays in
-        // cache), and one lookup tells whether a neighbour is in the level or the one before.
-        let mut pos = vec![NONE; vertices];
-        for (i, &v) in queue.iter().enumerate() {
-            pos[v.idx()] = i as u32;
-        }
-        let mut dsu: Vec<u32> = vec![0; queue.len()];
-        // The lowest and highest positions each vertex touches in the level before.
-        let mut up = vec![(NONE, 0u32); queue.len()];
-        // Levels are independent: their runs of `dsu` and `up` are split apart and done in
-        // parallel, each edge within a level once (from its later end).
-        let mut runs = Vec::with_capacity(levels);
-        let (mut dsu_rest, mut up_rest) = (&mut dsu[..], &mut up[..]);
-        for k in 0..levels {
-            let len = (offsets[k + 1] - offsets[k]) as usize;
-            let (d, dr) = std::mem::take(&mut dsu_rest).split_at_mut(len);
-            let (u, ur) = std::mem::take(&mut up_rest).split_at_mut(len);
-            (dsu_rest, up_rest) = (dr, ur);
-            runs.push((k, d, u));
-        }
-        let pos_ref = &pos;
-        runs.into_par_iter().with_min_len(16).for_each(|(k, dsu, up)| {
-            let (a, b) = (offsets[k], offsets[k + 1]);
-            let before = offsets[k.saturating_sub(1)];
-            dsu.iter_mut().zip(0..).for_each(|(x, i)| *x = i);
-            for i in a..b {
-                let local = i - a;
-                // Earlier vertices link only below themselves, so `i` starts as a root;
-                // `root` follows its tree's root as it is joined to others.
-                let mut root = local;
-                // The level before is counted without a branch: whether a neighbour is in it
-                // is a coin toss.
-                let (mut lo, mut hi) = (NONE, 0);
-                topology.for_each_neighbour(queue[i as usize], |w| {
-                    let j = pos_ref[w.idx()];
-                    let earlier = j.wrapping_sub(before) < a - before;
-                    lo = lo.min(if earlier { j } else { NONE });
-                    hi = hi.max(if earlier { j } else { 0 });
-                    if j.wrapping_sub(a) < i - a {
-                        let other = find(dsu, j - a);
-                        dsu[root.max(other) as usize] = root.min(other);
-                        root = root.min(other);
-                    }
-                });
-                up[local as usize] = (lo, if lo == NONE { 0 } else { hi });
-            }
-            // Roots as global positions, for the pass below.
-            for x in dsu.iter_mut() {
-                *x += a;
-            }
-        });
-        (pos, dsu, up)
     }
 
     /// One node per union-find root, numbered level by level (a root is its run's lowest
@@ -410,8 +350,10 @@ impl Pieces {
             {
                 true
             } else {
-                let long = if at_cut[d] { CUT_STUB_RADII } else { 1.0 } * tube_radius(p);
-                height[d] + 1 >= MIN_LEVELS && (height[d] + 1) as f64 * hop() >= long
+                // The radius is asked last: most such children are a vertex or two of the
+                // front, and a radius averages many rings.
+                let long = || if at_cut[d] { CUT_STUB_RADII } else { 1.0 } * tube_radius(p);
+                height[d] + 1 >= MIN_LEVELS && (height[d] + 1) as f64 * hop() >= long()
             };
         }
         keep
@@ -601,7 +543,7 @@ mod tests {
 
     use super::front_tree;
     use crate::clustering::{end_sections, EndSections};
-    use crate::sections::sections;
+    use crate::sections::{joined_sections, sections};
 
     /// The pieces of every level by a plain search per level: sets of vertices, per level.
     fn slow_pieces(topology: &Topology, levels: &[&[VertexId]]) -> Vec<BTreeSet<Vec<u32>>> {
@@ -647,8 +589,9 @@ mod tests {
             };
             let held: Vec<VertexId> = outlets.concat();
             let ends = EndSections { inlet, outlet: held };
-            let s = sections(&mesh, &topology, &ends);
-            let tree = front_tree(&mesh, &topology, &s, &outlets, &[]);
+            let (s, joins) = joined_sections(&mesh, &topology, &ends, &[]);
+            assert_eq!(s, sections(&mesh, &topology, &ends));
+            let tree = front_tree(&mesh, &topology, &s, joins, &outlets, &[]);
             let levels: Vec<&[VertexId]> = s.iter().take(s.len() - 1).collect();
             let expected = slow_pieces(&topology, &levels);
             let mut got = vec![BTreeSet::new(); levels.len()];

@@ -3,6 +3,7 @@
 use lumen_mesh::{Csr, Mesh, Topology, VertexId};
 
 use crate::clustering::EndSections;
+use crate::cycles::find;
 
 /// The sections in order from inlet to outlet: each a set of vertices.
 ///
@@ -110,4 +111,99 @@ pub(crate) fn sections_avoiding(
         offsets.push(queue.len() as u32);
     }
     Sections { sections: Csr::from_parts(offsets, queue) }
+}
+
+/// What the front's pass learns about how its levels hang together, for
+/// [`front_tree`](crate::front_tree::front_tree): indexed by position in the front's queue
+/// (the sections less the held outlet), where each level is a contiguous run.
+pub(crate) struct Joins {
+    /// The queue position of each vertex (`NONE` outside the front: held, blocked or never
+    /// reached).
+    pub pos: Vec<u32>,
+    /// Union-find over the queue by the edges within each level: a root is its piece's lowest
+    /// position.
+    pub dsu: Vec<u32>,
+    /// The lowest and highest positions each touches in the level before (`NONE`, 0 for
+    /// none).
+    pub up: Vec<(u32, u32)>,
+}
+
+const NONE: u32 = u32::MAX;
+/// A vertex the front does not enter (held or blocked), until the end of the pass.
+const HELD: u32 = NONE - 1;
+
+/// [`sections_avoiding`] with the levels' pieces joined in the same pass: when a vertex is
+/// taken from the queue, its level and the one before are complete, so its edges within the
+/// level and to the level before are known then, and a second pass over every edge is saved.
+pub(crate) fn joined_sections(
+    mesh: &Mesh,
+    topology: &Topology,
+    ends: &EndSections,
+    blocked: &[bool],
+) -> (Sections, Joins) {
+    let n = mesh.vertex_count();
+    let mut pos = vec![NONE; n];
+    for (v, _) in blocked.iter().enumerate().filter(|(_, &b)| b) {
+        pos[v] = HELD;
+    }
+    let mut queue: Vec<VertexId> = vec![VertexId::NONE; n + 1];
+    let mut len = 0;
+    for &v in &ends.inlet {
+        if pos[v.idx()] == NONE {
+            pos[v.idx()] = len as u32;
+            queue[len] = v;
+            len += 1;
+        }
+    }
+    let outlet: Vec<VertexId> = ends
+        .outlet
+        .iter()
+        .copied()
+        .filter(|v| std::mem::replace(&mut pos[v.idx()], HELD) == NONE)
+        .collect();
+    let mut dsu: Vec<u32> = Vec::with_capacity(n);
+    let mut up: Vec<(u32, u32)> = Vec::with_capacity(n);
+    let mut offsets: Vec<u32> = vec![0];
+    let (mut before, mut start) = (0u32, 0);
+    while start < len {
+        let end = len;
+        offsets.push(end as u32);
+        let a = start as u32;
+        for i in a..end as u32 {
+            dsu.push(i);
+            let mut root = i;
+            // The neighbour is written at the end of the queue whether new or not (a branch
+            // on it is a coin toss); one in the level before counts without a branch too.
+            let (mut lo, mut hi) = (NONE, 0);
+            topology.for_each_neighbour(queue[i as usize], |w| {
+                let j = pos[w.idx()];
+                let new = j == NONE;
+                pos[w.idx()] = if new { len as u32 } else { j };
+                queue[len] = w;
+                len += new as usize;
+                let earlier = j.wrapping_sub(before) < a - before;
+                lo = lo.min(if earlier { j } else { NONE });
+                hi = hi.max(if earlier { j } else { 0 });
+                if j.wrapping_sub(a) < i - a {
+                    let other = find(&mut dsu, j);
+                    dsu[root.max(other) as usize] = root.min(other);
+                    root = root.min(other);
+                }
+            });
+            up.push((lo, if lo == NONE { 0 } else { hi }));
+        }
+        (before, start) = (a, end);
+    }
+    queue.truncate(len);
+    for &v in &outlet {
+        pos[v.idx()] = NONE;
+    }
+    for (v, _) in blocked.iter().enumerate().filter(|(_, &b)| b) {
+        pos[v] = NONE;
+    }
+    if !outlet.is_empty() {
+        queue.extend_from_slice(&outlet);
+        offsets.push(queue.len() as u32);
+    }
+    (Sections { sections: Csr::from_parts(offsets, queue) }, Joins { pos, dsu, up })
 }

@@ -81,13 +81,13 @@ impl Topology {
     /// Found in the run of `h`'s origin, a few entries: O(degree).
     #[inline]
     pub fn twin(&self, mesh: &Mesh, h: HalfEdgeId) -> HalfEdgeId {
-        twins::twin(mesh, &self.vertex_half_edges, h).0
+        twins::twin(mesh, &self.vertex_half_edges, &self.vertex_flags, h).0
     }
 
     /// How many faces share the edge of `h` (0 on a degenerate face).
     #[inline]
     pub fn edge_face_count(&self, mesh: &Mesh, h: HalfEdgeId) -> u32 {
-        twins::twin(mesh, &self.vertex_half_edges, h).1
+        twins::twin(mesh, &self.vertex_half_edges, &self.vertex_flags, h).1
     }
 
     /// Whether `h` lies on an external edge: an edge that bounds exactly one triangle.

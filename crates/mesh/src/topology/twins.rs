@@ -54,15 +54,56 @@ pub(crate) fn twin_in_run(
 }
 
 /// [`twin_in_run`] for any half-edge of `mesh`: (NONE, 0) on a degenerate face.
+///
+/// At a vertex not flagged [`SLOW`] every edge has two faces, one each way, so the twin is the
+/// face whose prev is `w`, found in one scan.
 #[inline]
-pub(crate) fn twin(mesh: &Mesh, out: &VertexRuns, h: HalfEdgeId) -> (HalfEdgeId, u32) {
+pub(crate) fn twin(
+    mesh: &Mesh,
+    out: &VertexRuns,
+    flags: &[u8],
+    h: HalfEdgeId,
+) -> (HalfEdgeId, u32) {
     let t = &mesh.triangles[h.face().idx()];
     if is_degenerate(t) {
         return (HalfEdgeId::NONE, 0);
     }
     let c = h.corner() as usize;
-    twin_in_run(out, t[c] as usize, VertexId(t[(c + 1) % 3]), h)
+    let (v, w) = (t[c] as usize, VertexId(t[(c + 1) % 3]));
+    if flags[v] & SLOW == 0 {
+        if let Some(i) = out.prevs(v).iter().position(|&p| p == w) {
+            return (out.half_edges(v)[i].prev(), 2);
+        }
+    }
+    twin_in_run(out, v, w, h)
 }
+
+/// Whether the prevs of a run are its targets in some order, each once: the faces round the
+/// vertex close up, consistently oriented, and every edge at it has two faces. The common case,
+/// checked without a branch per entry for runs of up to [`FAN`] (a branch on each comparison
+/// mispredicts often enough to dominate the census).
+#[inline]
+fn closed_fan(targets: &[VertexId], prevs: &[VertexId]) -> bool {
+    let d = targets.len();
+    if d > FAN || prevs.len() != d {
+        return false;
+    }
+    let mut t = [u32::MAX; FAN];
+    t.iter_mut().zip(targets).for_each(|(x, v)| *x = v.0);
+    // Each prev equals exactly one target and together they cover all: then no target repeats
+    // (a prev equal to it would match twice, and without one it stays uncovered) and no prev
+    // does (d prevs with one bit each cover d targets only if they are distinct).
+    let (mut covered, mut single) = (0u32, true);
+    for p in prevs {
+        let hits = t.iter().enumerate().fold(0u32, |m, (k, &x)| m | (((x == p.0) as u32) << k));
+        single &= hits.count_ones() == 1;
+        covered |= hits;
+    }
+    single && covered == (1u32 << d) - 1
+}
+
+/// Longest run [`closed_fan`] checks; longer ones take the general path.
+const FAN: usize = 16;
 
 /// Every vertex's run read once, in parallel: which vertices need the slow neighbour walk,
 /// the external and non-manifold edges, the interior ones counted.
@@ -83,6 +124,10 @@ pub(crate) fn census(out: &VertexRuns) -> Census {
                 let v = block * BLOCK + i;
                 let (targets, prevs, half_edges) =
                     (out.targets(v), out.prevs(v), out.half_edges(v));
+                if closed_fan(targets, prevs) {
+                    interior += targets.len();
+                    continue;
+                }
                 let distinct = |keys: &[VertexId]| {
                     keys.iter().enumerate().all(|(i, k)| !keys[..i].contains(k))
                 };
@@ -133,4 +178,42 @@ pub(crate) fn census(out: &VertexRuns) -> Census {
     non_manifold.sort_unstable();
     non_manifold.dedup();
     Census { vertex_flags, boundary, non_manifold, interior_half_edges }
+}
+
+#[cfg(test)]
+mod tests {
+    use proptest::prelude::*;
+
+    use super::{closed_fan, FAN};
+    use crate::VertexId;
+
+    proptest! {
+        /// Against its definition by sorting: the prevs are the targets reordered, no vertex
+        /// twice, and the run short enough.
+        #[test]
+        fn closed_fan_is_a_permutation_without_repeats(
+            targets in prop::collection::vec(0u32..12, 0..20),
+            shuffle in prop::collection::vec(0usize..20, 0..20),
+            change in prop::option::of((0usize..20, 0u32..12)),
+        ) {
+            let mut prevs = targets.clone();
+            for (i, &j) in shuffle.iter().enumerate() {
+                if !prevs.is_empty() {
+                    let n = prevs.len();
+                    prevs.swap(i % n, j % n);
+                }
+            }
+            if let (Some((i, v)), false) = (change, prevs.is_empty()) {
+                let n = prevs.len();
+                prevs[i % n] = v;
+            }
+            let (mut a, mut b) = (targets.clone(), prevs.clone());
+            a.sort_unstable();
+            b.sort_unstable();
+            let distinct = a.windows(2).all(|w| w[0] != w[1]);
+            let expected = targets.len() <= FAN && distinct && a == b;
+            let ids = |x: &[u32]| x.iter().map(|&v| VertexId(v)).collect::<Vec<_>>();
+            prop_assert_eq!(closed_fan(&ids(&targets), &ids(&prevs)), expected);
+        }
+    }
 }
