@@ -159,7 +159,14 @@ pub(crate) fn joined_sections(
         .outlet
         .iter()
         .copied()
-        .filter(|v| std::mem::replace(&mut pos[v.idx()], HELD) == NONE)
+        .filter(|v| {
+            // A vertex of both ends stays where the inlet put it.
+            let new = pos[v.idx()] == NONE;
+            if new {
+                pos[v.idx()] = HELD;
+            }
+            new
+        })
         .collect();
     let mut dsu: Vec<u32> = Vec::with_capacity(n);
     let mut up: Vec<(u32, u32)> = Vec::with_capacity(n);
@@ -206,4 +213,57 @@ pub(crate) fn joined_sections(
         offsets.push(queue.len() as u32);
     }
     (Sections { sections: Csr::from_parts(offsets, queue) }, Joins { pos, dsu, up })
+}
+
+#[cfg(test)]
+mod tests {
+    use lumen_mesh::{Mesh, Topology, VertexId};
+
+    use super::{joined_sections, sections, NONE};
+    use crate::clustering::EndSections;
+
+    /// An open cylinder of `rings` rings of `m` vertices.
+    fn cylinder(rings: u32, m: u32) -> Mesh {
+        let positions = (0..rings * m)
+            .map(|i| {
+                let t = (i % m) as f32 / m as f32 * std::f32::consts::TAU;
+                [t.cos(), t.sin(), (i / m) as f32]
+            })
+            .collect();
+        let mut triangles = Vec::new();
+        for r in 0..rings - 1 {
+            for j in 0..m {
+                let (a, b) = (r * m + j, r * m + (j + 1) % m);
+                triangles.push([a, b, b + m]);
+                triangles.push([a, b + m, a + m]);
+            }
+        }
+        Mesh::new(positions, triangles).unwrap()
+    }
+
+    #[test]
+    fn the_joined_front_keeps_the_plain_fronts_levels_and_positions() {
+        let mesh = cylinder(9, 12);
+        let topology = Topology::build(&mesh).unwrap();
+        let ring = |r: u32| (r * 12..r * 12 + 12).map(VertexId).collect::<Vec<_>>();
+        // The second end shares a vertex with the first (as a seam left open does), and lists
+        // one twice; a blocked vertex is never entered.
+        let mut outlet = ring(8);
+        outlet.extend([VertexId(0), VertexId(100)]);
+        let ends = EndSections { inlet: ring(0), outlet };
+        for blocked in [vec![], (0..108).map(|v| v == 50).collect()] {
+            let (s, joins) = joined_sections(&mesh, &topology, &ends, &blocked);
+            if blocked.is_empty() {
+                assert_eq!(s, sections(&mesh, &topology, &ends));
+            }
+            let front = &s.as_csr().values()[..joins.dsu.len()];
+            for v in 0..mesh.vertex_count() {
+                match front.iter().position(|w| w.idx() == v) {
+                    Some(i) => assert_eq!(joins.pos[v], i as u32, "vertex {v}"),
+                    None => assert_eq!(joins.pos[v], NONE, "vertex {v}"),
+                }
+            }
+            assert_eq!(front.contains(&VertexId(50)), blocked.is_empty());
+        }
+    }
 }
