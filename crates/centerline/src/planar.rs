@@ -23,6 +23,15 @@ const PASSES: usize = 3;
 /// and of the output points (chosen on the lumen-synth helices and colon; see docs/method.md).
 const TANGENT_SMOOTHING: f64 = 1.0;
 const POINT_SMOOTHING: f64 = 2.0;
+/// A cut's centroid whose distance from the wall is under this many equivalent radii
+/// (sqrt(area / π)) is in a waist of its section; the section's pole replaces it where the
+/// pole is `CLEARER` times as far from the wall. A circle's centroid is one radius from it, an
+/// ellipse's of aspect 4 half an equivalent radius (and its pole is its centre); on the
+/// real colons in `../shared`, poles taken below 0.5 came nearer the authors' midlines three
+/// times as often as not, and from 0.5 to 0.7 less often than not (docs/accuracy.md).
+const WAIST_CLEARANCE: f64 = 0.5;
+/// How much farther from the wall than the centroid a waisted section's pole must be.
+const CLEARER: f64 = 1.25;
 /// Largest move of an output point by the tilt correction, in local radii: on the
 /// lumen-synth colons from 100k triangles up every correction is below it, and it bounds
 /// what a noisy radius profile can do (on the 20k colon with its wall moved 0.2 mm out, the
@@ -253,16 +262,22 @@ impl Surface<'_> {
             return Some(Cut { centroid, radius: equivalent, area, wall: None, pole: None });
         }
         // The radii only for the cuts that are kept.
-        let (_, mean) = radii_about(&polygon, centroid);
+        let (clearance, mean) = radii_about(&polygon, centroid);
         let nearest = edges.iter().flatten().copied().min_by(|&a, &b| {
             let d = |v: u32| pos(VertexId(v)).distance_squared(centroid);
             d(a).total_cmp(&d(b))
         });
         // A bent, flattened lumen's section is a crescent, and its area centroid can lie
-        // outside it: the output point is then the section's pole.
-        let pole = match polygon_contains(&polygon, t, centroid) {
-            true => None,
-            false => Some(polygon_pole(&polygon, t)?),
+        // outside it: the output point is then the section's pole. A section with a waist (a
+        // pocket or a second lobe beside the lumen) has its centroid in the waist, close to
+        // the wall: where some point is markedly clearer, the line runs through that one, the
+        // centre of about the largest inscribed circle, as medial-axis centerlines do.
+        let pole = if !polygon_contains(&polygon, t, centroid) {
+            Some(polygon_pole(&polygon, t)?)
+        } else if clearance < WAIST_CLEARANCE * equivalent {
+            polygon_pole(&polygon, t).filter(|&q| radii_about(&polygon, q).0 > CLEARER * clearance)
+        } else {
+            None
         };
         Some(Cut { centroid, radius: mean, area, wall: nearest.map(VertexId), pole })
     }

@@ -244,3 +244,54 @@ fn colon_like_tube_is_centred() {
     // / 1.70 without it.
     assert!(err.core.mean <= 0.0075 && err.core.p95 <= 0.016, "{:?}", err.core);
 }
+
+/// A straight tube whose section is two overlapping discs, radius 1 about the axis and 0.85
+/// about (1.7, 0), the outline of their union (a waist 0.73 across between them) sampled at
+/// `m` points evenly along it, `rings` rings 0.1 apart along z.
+fn two_lobed_tube(m: usize, rings: usize) -> Mesh {
+    let (c, s) = (1.7f64, 0.85f64);
+    // Where the circles cross, and the angles of that point about each centre.
+    let x = (1.0 - s * s + c * c) / (2.0 * c);
+    let y = (1.0 - x * x).sqrt();
+    let (big, small) = (y.atan2(x), y.atan2(x - c));
+    // Arc lengths: the big disc's from its crossing round the back, then the small one's.
+    let (l1, l2) = (2.0 * (std::f64::consts::PI - big), 2.0 * small * s);
+    let at = |u: f64| {
+        if u < l1 {
+            let t = big + u;
+            (t.cos(), t.sin())
+        } else {
+            let t = -small + (u - l1) / s;
+            (c + s * t.cos(), s * t.sin())
+        }
+    };
+    let positions = (0..rings * m)
+        .map(|i| {
+            let (px, py) = at((i % m) as f64 / m as f64 * (l1 + l2));
+            [px as f32, py as f32, (i / m) as f32 * 0.1]
+        })
+        .collect();
+    let mut triangles = Vec::new();
+    for r in 0..rings as u32 - 1 {
+        let m = m as u32;
+        for j in 0..m {
+            let (a, b) = (r * m + j, r * m + (j + 1) % m);
+            triangles.push([a, b, b + m]);
+            triangles.push([a, b + m, a + m]);
+        }
+    }
+    Mesh::new(positions, triangles).unwrap()
+}
+
+#[test]
+fn a_section_with_a_waist_is_followed_through_its_widest_lobe() {
+    // The area centroid is 0.71 from the big disc's centre, in the waist, 0.43 from the wall
+    // (a third of the equivalent radius); the largest inscribed circle is the big disc.
+    let cl = default_centerline(&two_lobed_tube(720, 100));
+    let core = &cl.points[cl.len() / 5..cl.len() * 4 / 5];
+    assert!(core.len() > 5, "{} points", cl.len());
+    for p in core {
+        let off = p[0].hypot(p[1]);
+        assert!(off < 0.2, "{p:?} is {off:.3} from the big lobe's axis");
+    }
+}

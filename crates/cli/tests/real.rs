@@ -366,3 +366,54 @@ fn the_large_intestines_trunk_covers_its_midline_from_either_end() {
         assert!(covered >= 0.95, "reverse {reverse}: {covered} of the midline covered");
     }
 }
+
+/// Each triangle of `mesh` split into four at its edges' midpoints: the same surface, four
+/// times the triangles.
+fn subdivided(mesh: &lumen_mesh::Mesh) -> lumen_mesh::Mesh {
+    let mut positions: Vec<[f32; 3]> = mesh.positions.to_vec();
+    let mut middle = std::collections::HashMap::new();
+    let mut mid = |a: u32, b: u32, positions: &mut Vec<[f32; 3]>| {
+        *middle.entry((a.min(b), a.max(b))).or_insert_with(|| {
+            let (p, q) = (positions[a as usize], positions[b as usize]);
+            positions.push([0, 1, 2].map(|k| (p[k] + q[k]) / 2.0));
+            positions.len() as u32 - 1
+        })
+    };
+    let mut triangles = Vec::new();
+    for &[a, b, c] in mesh.triangles.iter() {
+        let (ab, bc, ca) =
+            (mid(a, b, &mut positions), mid(b, c, &mut positions), mid(c, a, &mut positions));
+        triangles.extend([[a, ab, ca], [ab, b, bc], [ca, bc, c], [ab, bc, ca]]);
+    }
+    lumen_mesh::Mesh::new(positions, triangles).unwrap()
+}
+
+/// GCA 00060's transverse colon, a short bag whose sections have a second lobe beside the
+/// lumen: the area centroids sat in the waist between the lobes, half a radius off the
+/// authors' midline, and the coverage went with the triangulation (0.977 as given, 0.931 with
+/// the triangles split in four). Through the sections' widest lobes it is the same at both.
+#[test]
+fn the_transverse_colons_trunk_follows_its_sections_widest_lobe_at_any_density() {
+    let (Some(surface), Some(path)) =
+        (real("gca00060/large-intestine-SF+-HF-.vtk"), real("gca00060/large_intestine_path.jsn"))
+    else {
+        return;
+    };
+    let midline: Vec<DVec3> = lumen_test_fixtures::midline(&path).unwrap()[1266..=1352]
+        .iter()
+        .map(|&p| DVec3::from(p))
+        .collect();
+    let mesh = lumen_io::read_mesh(&surface).unwrap();
+    let finer = subdivided(&mesh);
+    let covered = [&mesh, &finer].map(|m| midline_coverage(&mesh, &midline, &trunk_line(m, false)));
+    // Measured: 0.989 at both; through the waists 0.966 and 0.920.
+    assert!(covered.iter().all(|&c| c >= 0.97), "{covered:?} of the midline covered");
+    assert!((covered[0] - covered[1]).abs() <= 0.01, "{covered:?}");
+    let inside = Inside::new(&mesh);
+    for (i, w) in trunk_line(&finer, false).windows(2).enumerate() {
+        for t in 0..10 {
+            let p = w[0].lerp(w[1], t as f64 / 10.0);
+            assert!(i == 0 && t == 0 || inside.contains(p), "segment {i} leaves at {p}");
+        }
+    }
+}
