@@ -180,11 +180,11 @@ const COHERENT: f64 = 0.5;
 const MAX_LOOKED_AT: usize = 1 << 14;
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
 
     /// An open cylinder of radius 1 along z: `rings` rings of `m` vertices, `dz` apart.
-    fn cylinder(rings: u32, m: u32, dz: f32) -> Mesh {
+    pub(crate) fn cylinder(rings: u32, m: u32, dz: f32) -> Mesh {
         let positions = (0..rings * m)
             .map(|i| {
                 let t = (i % m) as f32 / m as f32 * std::f32::consts::TAU;

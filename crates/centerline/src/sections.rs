@@ -217,33 +217,15 @@ pub(crate) fn joined_sections(
 
 #[cfg(test)]
 mod tests {
-    use lumen_mesh::{Mesh, Topology, VertexId};
+    use lumen_mesh::{Topology, VertexId};
 
     use super::{joined_sections, sections, NONE};
     use crate::clustering::EndSections;
-
-    /// An open cylinder of `rings` rings of `m` vertices.
-    fn cylinder(rings: u32, m: u32) -> Mesh {
-        let positions = (0..rings * m)
-            .map(|i| {
-                let t = (i % m) as f32 / m as f32 * std::f32::consts::TAU;
-                [t.cos(), t.sin(), (i / m) as f32]
-            })
-            .collect();
-        let mut triangles = Vec::new();
-        for r in 0..rings - 1 {
-            for j in 0..m {
-                let (a, b) = (r * m + j, r * m + (j + 1) % m);
-                triangles.push([a, b, b + m]);
-                triangles.push([a, b + m, a + m]);
-            }
-        }
-        Mesh::new(positions, triangles).unwrap()
-    }
+    use crate::holes::tests::cylinder;
 
     #[test]
     fn the_joined_front_keeps_the_plain_fronts_levels_and_positions() {
-        let mesh = cylinder(9, 12);
+        let mesh = cylinder(9, 12, 1.0);
         let topology = Topology::build(&mesh).unwrap();
         let ring = |r: u32| (r * 12..r * 12 + 12).map(VertexId).collect::<Vec<_>>();
         // The second end shares a vertex with the first (as a seam left open does), and lists
