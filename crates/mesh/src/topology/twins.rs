@@ -102,8 +102,10 @@ fn closed_fan(targets: &[VertexId], prevs: &[VertexId]) -> bool {
     single && covered == (1u32 << d) - 1
 }
 
-/// Longest run [`closed_fan`] checks; longer ones take the general path.
-const FAN: usize = 16;
+/// Longest run [`closed_fan`] checks; longer ones take the general path. A vertex has six
+/// neighbours on average, and at most 2% of any real surface's in `../shared` have more than
+/// eight; sixteen lanes took the census twice as long.
+const FAN: usize = 8;
 
 /// Every vertex's run read once, in parallel: which vertices need the slow neighbour walk,
 /// the external and non-manifold edges, the interior ones counted.
