@@ -68,7 +68,7 @@ fn vmtk_level_set_meshes_as_vmtks_surface_and_centerline() {
 /// The GCA intestines voxelized at 1 mm (their inside sampled at the voxel centres): the
 /// centerline tree from the volume runs along the mesh's trunk.
 ///
-/// Not yet as issue 15 asks ("follows"): measured, 83% and 82% of the mesh's trunk lie within
+/// Not yet as issue 15 asks ("follows"): measured, 90% and 83% of the mesh's trunk lie within
 /// half a radius of the volume's tree, so 75% is a regression bound. The volume's surface has
 /// 20 to 30 times the mesh's triangles, and where loops touch voxels merge their walls (the
 /// small intestine's surface gets 17 handles at 1 mm, 43 at 3 mm): the trunk's dependence on
