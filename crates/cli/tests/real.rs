@@ -393,7 +393,7 @@ fn subdivided(mesh: &lumen_mesh::Mesh) -> lumen_mesh::Mesh {
 /// authors' midline, and the coverage went with the triangulation (0.977 as given, 0.931 with
 /// the triangles split in four). Through the sections' widest lobes it is the same at both.
 #[test]
-fn the_transverse_colons_trunk_follows_its_sections_widest_lobe_at_any_density() {
+fn the_transverse_colons_trunk_follows_its_sections_widest_lobe_as_given_and_subdivided() {
     let (Some(surface), Some(path)) =
         (real("gca00060/large-intestine-SF+-HF-.vtk"), real("gca00060/large_intestine_path.jsn"))
     else {
