@@ -5,8 +5,6 @@ use rayon::prelude::*;
 
 use crate::cycles::{find, narrowest_cuts};
 use crate::planar::ring;
-#[cfg(doc)]
-use crate::sections::joined_sections;
 use crate::sections::{Joins, Sections};
 
 /// The sections of one branch of the front, in order from where it starts.
@@ -62,7 +60,7 @@ const NONE: u32 = u32::MAX;
 /// given in `cuts`, for the caller to cut the handle open there and run the front again.
 ///
 /// O(V + E): the pieces and what each touches in the level before come from the front's own
-/// pass over every vertex's edges (`joins`, from [`joined_sections`]).
+/// pass over every vertex's edges (`joins`, from [`joined_sections`](crate::sections::joined_sections)).
 pub(crate) fn front_tree(
     mesh: &Mesh,
     topology: &Topology,

@@ -273,9 +273,10 @@ impl Surface<'_> {
         // the wall: where some point is markedly clearer, the line runs through that one, the
         // centre of about the largest inscribed circle, as medial-axis centerlines do.
         let pole = if !polygon_contains(&polygon, t, centroid) {
-            Some(polygon_pole(&polygon, t)?)
+            Some(polygon_pole(&polygon, t)?.0)
         } else if clearance < WAIST_CLEARANCE * equivalent {
-            polygon_pole(&polygon, t).filter(|&q| radii_about(&polygon, q).0 > CLEARER * clearance)
+            let pole = polygon_pole(&polygon, t).filter(|&(_, c)| c > CLEARER * clearance);
+            pole.map(|(q, _)| q)
         } else {
             None
         };

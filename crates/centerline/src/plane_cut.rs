@@ -208,9 +208,9 @@ pub(crate) fn polygon_contains(points: &[DVec3], normal: DVec3, p: DVec3) -> boo
 
 /// The point of a grid over the closed planar polygon `points` that is inside it and farthest
 /// from its edges: the centre of about its largest inscribed circle, for a section whose area
-/// centroid lies outside it. `None` for a polygon too thin for the grid (the cut is then
-/// dropped).
-pub(crate) fn polygon_pole(points: &[DVec3], normal: DVec3) -> Option<DVec3> {
+/// centroid lies outside it, with its distance from the edges. `None` for a polygon too thin
+/// for the grid (the cut is then dropped).
+pub(crate) fn polygon_pole(points: &[DVec3], normal: DVec3) -> Option<(DVec3, f64)> {
     const STEPS: usize = 16;
     let lo = points.iter().copied().fold(DVec3::INFINITY, DVec3::min);
     let hi = points.iter().copied().fold(DVec3::NEG_INFINITY, DVec3::max);
@@ -232,7 +232,7 @@ pub(crate) fn polygon_pole(points: &[DVec3], normal: DVec3) -> Option<DVec3> {
             }
         }
     }
-    best.map(|(_, p)| p)
+    best.map(|(clearance, p)| (p, clearance))
 }
 
 /// Area, area centroid, perimeter, inscribed and mean radius of a closed planar polygon.
@@ -290,9 +290,10 @@ mod tests {
         assert!(!polygon_contains(&crescent, normal, at(0.9, -1.0)));
         // The pole: inside, about mid-thickness (0.1 from either rim, on a grid of 1/16 of
         // the diagonal).
-        let pole = polygon_pole(&crescent, normal).unwrap();
+        let (pole, clearance) = polygon_pole(&crescent, normal).unwrap();
         assert!(polygon_contains(&crescent, normal, pole));
         assert!(radii_about(&crescent, pole).0 > 0.07, "{pole}");
+        assert_eq!(clearance, radii_about(&crescent, pole).0);
         let disc: Vec<DVec3> =
             (0..n).map(|i| at(1.0, std::f64::consts::TAU * i as f64 / n as f64)).collect();
         let (centroid, _, _) = polygon_centroid(&disc, normal).unwrap();
