@@ -75,3 +75,38 @@ fn closed_colon_is_extracted_end_to_end() {
     assert!(err.coverage >= 0.98, "{err:?}");
     assert!(err.core.mean <= 0.01 && err.core.p95 <= 0.03 && err.core.max <= 0.05, "{err:?}");
 }
+
+/// A blind end's tip is where the front from the opening ends, whatever the vertices'
+/// numbering: of the vertices it reaches last, the middle one, not the lowest-numbered.
+#[test]
+fn a_blind_ends_tip_does_not_follow_the_numbering() {
+    // On a coarse mesh the cap's last layer holds several vertices (before, a renumbering
+    // moved the tip 1.4 radii).
+    let params = HelixParams { triangles: 5_000, seed: 2, ..HelixParams::default() };
+    let tube = capped_helix(&params, Caps::Blind).unwrap();
+    let tip = |mesh: &lumen_mesh::Mesh| {
+        *extract(mesh, &Options::default()).unwrap().points.last().unwrap()
+    };
+    let first = tip(&tube.mesh);
+    let n = tube.mesh.positions.len() as u64;
+    for step in [7_919u64, 104_729] {
+        let gcd = |mut a: u64, mut b: u64| {
+            while b != 0 {
+                (a, b) = (b, a % b);
+            }
+            a
+        };
+        assert_eq!(gcd(step, n), 1, "a permutation");
+        let perm: Vec<u32> = (0..n).map(|v| (v * step % n) as u32).collect();
+        let mut positions = vec![[0f32; 3]; n as usize];
+        for (v, &w) in perm.iter().enumerate() {
+            positions[w as usize] = tube.mesh.positions[v];
+        }
+        let triangles: Vec<[u32; 3]> =
+            tube.mesh.triangles.iter().map(|t| t.map(|v| perm[v as usize])).collect();
+        let shuffled =
+            lumen_mesh::Mesh { positions: positions.into(), triangles: triangles.into() };
+        let moved = DVec3::from(tip(&shuffled)).distance(DVec3::from(first));
+        assert!(moved < 1e-6 * params.radius, "renumbered ({step}), the tip moved by {moved}");
+    }
+}
