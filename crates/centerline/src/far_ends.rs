@@ -13,9 +13,10 @@ use crate::sections::Sections;
 /// The two ends of a closed surface, or the far end of a blind-ended one, from breadth-first
 /// hop counts: the vertex farthest from the boundary loop (one loop; the middle one of those
 /// as far, not the numbering's choice), or the two ends of an approximate diameter (none: the
-/// vertex farthest from an arbitrary one, then the vertex farthest from that). On a tube the farthest vertices are at the tips of its ends, and
-/// hop counts follow length closely enough to find them. `None` when the surface has no
-/// vertex on a face, or its ends are fewer than two edges apart.
+/// vertex farthest from an arbitrary one, then the vertex farthest from that). On a tube the
+/// farthest vertices are at the tips of its ends, and hop counts follow length closely enough
+/// to find them. `None` when the surface has no vertex on a face, or its ends are fewer than
+/// two edges apart.
 pub fn far_ends(
     mesh: &Mesh,
     topology: &Topology,

@@ -1,6 +1,8 @@
 //! Tubes with fewer than two open ends, closed by hemispherical caps or blind at one end:
 //! the ends are found on the mesh alone.
 
+mod common;
+
 use glam::DVec3;
 use lumen_centerline::{extract, Options};
 use lumen_mesh::Topology;
@@ -88,24 +90,8 @@ fn a_blind_ends_tip_does_not_follow_the_numbering() {
         *extract(mesh, &Options::default()).unwrap().points.last().unwrap()
     };
     let first = tip(&tube.mesh);
-    let n = tube.mesh.positions.len() as u64;
     for step in [7_919u64, 104_729] {
-        let gcd = |mut a: u64, mut b: u64| {
-            while b != 0 {
-                (a, b) = (b, a % b);
-            }
-            a
-        };
-        assert_eq!(gcd(step, n), 1, "a permutation");
-        let perm: Vec<u32> = (0..n).map(|v| (v * step % n) as u32).collect();
-        let mut positions = vec![[0f32; 3]; n as usize];
-        for (v, &w) in perm.iter().enumerate() {
-            positions[w as usize] = tube.mesh.positions[v];
-        }
-        let triangles: Vec<[u32; 3]> =
-            tube.mesh.triangles.iter().map(|t| t.map(|v| perm[v as usize])).collect();
-        let shuffled =
-            lumen_mesh::Mesh { positions: positions.into(), triangles: triangles.into() };
+        let shuffled = common::renumbered(&tube.mesh, step);
         let moved = DVec3::from(tip(&shuffled)).distance(DVec3::from(first));
         assert!(moved < 1e-6 * params.radius, "renumbered ({step}), the tip moved by {moved}");
     }

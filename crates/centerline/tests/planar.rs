@@ -1,5 +1,7 @@
 //! The default (planar) method on lumen-synth tubes, against their true centerlines.
 
+mod common;
+
 use glam::DVec3;
 use lumen_centerline::{extract, Centerline, CenterlineError, Options};
 use lumen_mesh::Mesh;
@@ -156,23 +158,14 @@ fn centerline_is_invariant_under_similarity_and_renumbering() {
     }
 
     // Flipped orientation and shuffled vertex and face order.
-    let n = tube.mesh.positions.len();
-    let perm: Vec<u32> = (0..n as u32).map(|v| (v as u64 * 7_919 % n as u64) as u32).collect();
-    assert!(gcd(7_919, n as u64) == 1);
-    let mut positions = vec![[0f32; 3]; n];
-    for (v, &w) in perm.iter().enumerate() {
-        positions[w as usize] = tube.mesh.positions[v];
-    }
-    let mut triangles: Vec<[u32; 3]> = tube
-        .mesh
-        .triangles
-        .iter()
-        .map(|t| [perm[t[0] as usize], perm[t[2] as usize], perm[t[1] as usize]])
-        .collect();
+    let renumbered = common::renumbered(&tube.mesh, 7_919);
+    let mut triangles: Vec<[u32; 3]> =
+        renumbered.triangles.iter().map(|&[a, b, c]| [a, c, b]).collect();
     let m = triangles.len();
     triangles = (0..m).map(|f| triangles[f * 3_001 % m]).collect();
-    assert!(gcd(3_001, m as u64) == 1);
-    let cl = default_centerline(&Mesh { positions: positions.into(), triangles: triangles.into() });
+    assert!(common::gcd(3_001, m as u64) == 1);
+    let cl =
+        default_centerline(&Mesh { positions: renumbered.positions, triangles: triangles.into() });
     assert_eq!(cl.len(), base.len());
     for (p, q) in base.points.iter().zip(&cl.points) {
         let e = v(*p).distance(v(*q));
@@ -218,14 +211,6 @@ fn v(p: [f64; 3]) -> DVec3 {
 
 fn v3(p: [f32; 3]) -> DVec3 {
     DVec3::from(p.map(f64::from))
-}
-
-fn gcd(a: u64, b: u64) -> u64 {
-    if b == 0 {
-        a
-    } else {
-        gcd(b, a % b)
-    }
 }
 
 /// The accuracy issue's limits on the colon-like tube at 100k triangles: folds a quarter of
