@@ -308,6 +308,19 @@ fn midline_coverage(mesh: &lumen_mesh::Mesh, midline: &[DVec3], line: &[DVec3]) 
     covered as f64 / midline.len() as f64
 }
 
+/// GCA 00060's large intestine segment `name` and its stretch `points` of the authors'
+/// midline; `None` (the test skipped) without `../shared`.
+fn large_intestine_segment(
+    name: &str,
+    points: std::ops::RangeInclusive<usize>,
+) -> Option<(lumen_mesh::Mesh, Vec<DVec3>)> {
+    let surface = real(&format!("gca00060/large-intestine-{name}.vtk"))?;
+    let path = real("gca00060/large_intestine_path.jsn")?;
+    let midline =
+        lumen_test_fixtures::midline(&path).unwrap()[points].iter().map(|&p| p.into()).collect();
+    Some((lumen_io::read_mesh(&surface).unwrap(), midline))
+}
+
 /// The `--trunk` centerline of `mesh`, from its far end with `reverse`.
 fn trunk_line(mesh: &lumen_mesh::Mesh, reverse: bool) -> Vec<DVec3> {
     let options = lumen_pipeline::ExtractOptions { trunk: true, reverse, ..Default::default() };
@@ -322,17 +335,8 @@ fn trunk_line(mesh: &lumen_mesh::Mesh, reverse: bool) -> Vec<DVec3> {
 /// authors' midline does, inside the surface.
 #[test]
 fn the_caecums_trunk_runs_from_its_inlet_to_the_appendix_orifice() {
-    let (Some(surface), Some(path)) =
-        (real("gca00060/large-intestine-ICVc-AO.vtk"), real("gca00060/large_intestine_path.jsn"))
-    else {
-        return;
-    };
     // The caecum's stretch of the midline (shared/data/real/README.md).
-    let midline: Vec<DVec3> = lumen_test_fixtures::midline(&path).unwrap()[1548..=1608]
-        .iter()
-        .map(|&p| DVec3::from(p))
-        .collect();
-    let mesh = lumen_io::read_mesh(&surface).unwrap();
+    let Some((mesh, midline)) = large_intestine_segment("ICVc-AO", 1548..=1608) else { return };
     let line = trunk_line(&mesh, false);
     let covered = midline_coverage(&mesh, &midline, &line);
     assert!(covered >= 0.97, "{covered} of the midline covered");
@@ -394,16 +398,7 @@ fn subdivided(mesh: &lumen_mesh::Mesh) -> lumen_mesh::Mesh {
 /// the triangles split in four). Through the sections' widest lobes it is the same at both.
 #[test]
 fn the_transverse_colons_trunk_follows_its_sections_widest_lobe_as_given_and_subdivided() {
-    let (Some(surface), Some(path)) =
-        (real("gca00060/large-intestine-SF+-HF-.vtk"), real("gca00060/large_intestine_path.jsn"))
-    else {
-        return;
-    };
-    let midline: Vec<DVec3> = lumen_test_fixtures::midline(&path).unwrap()[1266..=1352]
-        .iter()
-        .map(|&p| DVec3::from(p))
-        .collect();
-    let mesh = lumen_io::read_mesh(&surface).unwrap();
+    let Some((mesh, midline)) = large_intestine_segment("SF+-HF-", 1266..=1352) else { return };
     let finer = subdivided(&mesh);
     let covered = [&mesh, &finer].map(|m| midline_coverage(&mesh, &midline, &trunk_line(m, false)));
     // Measured: 0.989 at both; through the waists 0.966 and 0.920.
