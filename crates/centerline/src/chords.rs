@@ -8,7 +8,7 @@ use crate::plane_cut::{cut_polygon_edges, polygon_centroid, polygon_contains, ra
 use crate::raw_line::RawLine;
 
 /// Fills each chord between consecutive points longer than `GAP` radii (the lesser of its
-/// ends') whose midpoint is nearer the wall than `CLEARANCE` radii: the cuts across it, every
+/// ends') that comes nearer the wall than `CLEARANCE` radii: the cuts across it, every
 /// half radius, whose centroids lie inside them and within a radius of the chord and whose
 /// sections are about the line's size there, in order.
 ///
@@ -70,7 +70,7 @@ fn chord_cuts(mesh: &Mesh, topology: &Topology, line: &RawLine, i: usize) -> Opt
     let pos = |v: VertexId| DVec3::from(mesh.position(v).map(f64::from));
     let seeds = line.walls[i].iter().chain(&line.walls[i + 1]).copied();
     let (start, clearance) = nearest_vertex(mesh, topology, (a + b) / 2.0, seeds)?;
-    if clearance >= CLEARANCE * r {
+    if clearance >= CLEARANCE * r && !nears_wall(mesh, topology, a, b, r, start) {
         return None;
     }
     let steps = ((length / (0.5 * r)).floor() as usize).min(MAX_CUTS);
@@ -102,10 +102,33 @@ fn chord_cuts(mesh: &Mesh, topology: &Topology, line: &RawLine, i: usize) -> Opt
     (!found.is_empty()).then_some(found)
 }
 
+/// Whether the chord from `a` to `b` comes nearer the wall than `CLEARANCE` radii anywhere,
+/// sampled every quarter radius, each sample's nearest vertex descended to from the last
+/// one's (from `start`): a chord that crosses the wall has a sample within an eighth of a
+/// radius and half an edge of it, however clear its midpoint is.
+fn nears_wall(
+    mesh: &Mesh,
+    topology: &Topology,
+    a: DVec3,
+    b: DVec3,
+    r: f64,
+    start: VertexId,
+) -> bool {
+    let n = ((a.distance(b) / (0.25 * r)).ceil() as usize).min(4 * MAX_CUTS);
+    let mut v = start;
+    (1..n).any(|k| match nearest_vertex(mesh, topology, a.lerp(b, k as f64 / n as f64), [v]) {
+        Some((w, d)) => {
+            v = w;
+            d < CLEARANCE * r
+        }
+        None => false,
+    })
+}
+
 /// A chord longer than this many radii (the lesser of its ends') is filled in,
 const GAP: f64 = 1.0;
 
-/// if its midpoint is nearer the wall than this many radii.
+/// if some point of it is nearer the wall than this many radii.
 const CLEARANCE: f64 = 0.5;
 
 /// Most cuts across one chord (a degenerate branch's radius can be tiny).
@@ -117,33 +140,34 @@ const MAX_FACES: usize = 4096;
 #[cfg(test)]
 mod tests {
     use lumen_mesh::Topology;
-    use lumen_synth::{centerline_error, irregular_helix, HelixParams};
+    use lumen_synth::{centerline_error, irregular_helix, HelixParams, Tube};
 
     use super::*;
     use crate::clustering::end_sections;
     use crate::planar::{refine, End};
     use crate::sections::sections;
 
-    #[test]
-    fn a_chord_across_a_bend_is_filled_from_the_lumen() {
+    /// An irregular helix, its topology, and its refined line with the points between one
+    /// third of the way along and the first point `span` radii from it taken out: a line
+    /// with one long chord, from its point 0 to its point 1.
+    fn chord_line(span: f64) -> (Tube, Topology, RawLine, f64) {
         let params = HelixParams { triangles: 20_000, seed: 2, ..HelixParams::default() };
         let tube = irregular_helix(&params).unwrap();
-        let (mesh, r) = (&tube.mesh, params.radius);
-        let topology = Topology::build(mesh).unwrap();
+        let topology = Topology::build(&tube.mesh).unwrap();
+        let mesh = &tube.mesh;
         let ends = end_sections(mesh, topology.boundary_loops(), false);
         let s = sections(mesh, &topology, &ends);
         let raw = refine(mesh, &topology, &s, End::Loop(&ends.inlet), End::Loop(&ends.outlet), &[]);
-        // A line starting at a point of the helix whose next points are gone for 6 radii of
-        // arc: the chord's middle is about 0.9 r off the axis.
+        let r = params.radius;
         let from = raw.points.len() / 3;
         let mut to = from + 1;
-        while raw.points[to].distance(raw.points[from]) < 6.0 * r {
+        while raw.points[to].distance(raw.points[from]) < span * r {
             to += 1;
         }
         fn cut<T: Clone>(v: &[T], from: usize, to: usize) -> Vec<T> {
             [&v[from..=from], &v[to..]].concat()
         }
-        let mut line = RawLine {
+        let line = RawLine {
             points: cut(&raw.points, from, to),
             radii: cut(&raw.radii, from, to),
             areas: cut(&raw.areas, from, to),
@@ -151,6 +175,15 @@ mod tests {
             normals: cut(&raw.normals, from, to),
             crescents: Vec::new(),
         };
+        (tube, topology, line, r)
+    }
+
+    #[test]
+    fn a_chord_across_a_bend_is_filled_from_the_lumen() {
+        // The helix's next points gone for 6 radii of arc: the chord's middle is about 0.9 r
+        // off the axis.
+        let (tube, topology, mut line, r) = chord_line(6.0);
+        let mesh = &tube.mesh;
         let chord = |l: &RawLine| {
             let mid = (l.points[0] + l.points[1]) / 2.0;
             centerline_error(&[mid.to_array()], &tube.truth, 0.0).all.max
@@ -168,5 +201,30 @@ mod tests {
         assert!(gaps.fold(0.0, f64::max) < 1.5 * r);
         assert_eq!(line.points.len(), line.radii.len());
         assert_eq!(line.points.len(), line.walls.len());
+    }
+
+    #[test]
+    fn a_chord_near_the_wall_by_one_end_only_is_filled() {
+        // A chord of 2.5 radii whose far end is moved off the axis towards the bend's inner
+        // wall: its middle is clear of the wall, the stretch by that end is not.
+        let (tube, topology, mut line, r) = chord_line(2.5);
+        let mesh = &tube.mesh;
+        let (a, b) = (line.points[0], line.points[1]);
+        let on_axis = |p: DVec3| centerline_error(&[p.to_array()], &tube.truth, 0.0).all.max;
+        // Towards the inside of the bend: between the directions to the points either side.
+        let inward = ((a - b).normalize() + (line.points[2] - b).normalize()).normalize();
+        line.points[1] = b + 0.6 * r * inward;
+        let b = line.points[1];
+        assert!(on_axis(b) > 0.55, "the end is off the axis");
+        let seeds = line.walls[0].iter().chain(&line.walls[1]).copied();
+        let (_, clearance) = nearest_vertex(mesh, &topology, (a + b) / 2.0, seeds).unwrap();
+        assert!(clearance > CLEARANCE * r, "the middle is clear: {clearance}");
+        let n = line.points.len();
+        fill_chords(mesh, &topology, &mut line);
+        let added = line.points.len() - n;
+        assert!(added >= 2, "{added} cuts added");
+        let new: Vec<[f64; 3]> = line.points[1..=added].iter().map(|p| p.to_array()).collect();
+        let err = centerline_error(&new, &tube.truth, 0.0);
+        assert!(err.all.max < 0.05, "{err:?}");
     }
 }
