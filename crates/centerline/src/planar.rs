@@ -9,8 +9,8 @@ use crate::chords::fill_chords;
 use crate::clustering::EndSections;
 use crate::inscribed::wall_distance;
 use crate::plane_cut::{
-    cut_polygon_edges, polygon_centroid, polygon_contains, polygon_pole, polygon_section,
-    radii_about, Plane,
+    cut_polygon_edges, lobe_centre, polygon_centroid, polygon_contains, polygon_pole,
+    polygon_section, radii_about, Plane,
 };
 use crate::raw_line::RawLine;
 use crate::sections::Sections;
@@ -280,6 +280,13 @@ impl Surface<'_> {
         } else {
             None
         };
+        // A section that also spans a neighbouring limb (a U-turn whose limbs the surface
+        // fuses) has its centroid between the two, outside the empty circle about the point
+        // the cut was aimed at: the line keeps to that point's lobe, its centre by a climb.
+        let pole = pole.or_else(|| {
+            let c = polygon_contains(&polygon, t, p).then(|| radii_about(&polygon, p).0)?;
+            (centroid.distance(p) > c).then(|| lobe_centre(&polygon, t, p, c))
+        });
         Some(Cut { centroid, radius: mean, area, wall: nearest.map(VertexId), pole })
     }
 }

@@ -235,6 +235,30 @@ pub(crate) fn polygon_pole(points: &[DVec3], normal: DVec3) -> Option<(DVec3, f6
     best.map(|(clearance, p)| (p, clearance))
 }
 
+/// The centre of the lobe of the closed planar polygon `points` that `p` (inside it, its
+/// distance from the edges `clearance`) lies in: the clearance climbed from `p`, in steps
+/// that halve when no direction of eight is clearer, down to a hundredth of where it began.
+pub(crate) fn lobe_centre(points: &[DVec3], normal: DVec3, mut p: DVec3, clearance: f64) -> DVec3 {
+    let u = normal.any_orthonormal_vector();
+    let v = normal.cross(u);
+    let (mut c, mut step) = (clearance, 0.5 * clearance);
+    while step > 0.01 * clearance {
+        let clearer = (0..8)
+            .map(|k| {
+                let a = k as f64 * std::f64::consts::FRAC_PI_4;
+                p + (u * a.cos() + v * a.sin()) * step
+            })
+            .filter(|&q| polygon_contains(points, normal, q))
+            .map(|q| (radii_about(points, q).0, q))
+            .max_by(|a, b| a.0.total_cmp(&b.0));
+        match clearer {
+            Some((cq, q)) if cq > c => (p, c) = (q, cq),
+            _ => step *= 0.5,
+        }
+    }
+    p
+}
+
 /// Area, area centroid, perimeter, inscribed and mean radius of a closed planar polygon.
 pub(crate) fn polygon_section(points: &[DVec3], normal: DVec3) -> Option<CrossSection> {
     let (centroid, area, perimeter) = polygon_centroid(points, normal)?;
@@ -298,5 +322,41 @@ mod tests {
             (0..n).map(|i| at(1.0, std::f64::consts::TAU * i as f64 / n as f64)).collect();
         let (centroid, _, _) = polygon_centroid(&disc, normal).unwrap();
         assert!(polygon_contains(&disc, normal, centroid));
+    }
+
+    #[test]
+    fn a_lobe_centre_is_found_from_inside_the_lobe() {
+        // Two discs, radii 1 and 1.5, centres 2.3 apart, as one outline with a waist where
+        // they overlap: the area centroid lies outside the small disc, the pole is the large
+        // one's centre.
+        let normal = DVec3::new(3.0, -1.0, 2.0).normalize();
+        let u = normal.any_orthonormal_vector();
+        let v = normal.cross(u);
+        let (small, large) = (DVec3::new(1.0, 2.0, 3.0), DVec3::new(1.0, 2.0, 3.0) + u * 2.3);
+        // The rims meet at x = 0.878 from the small centre, y = ±0.478: the small disc's arc
+        // from there round its far side, then the large disc's round its own.
+        let x = (2.3f64.powi(2) + 1.0 - 2.25) / 4.6;
+        let y = (1.0 - x * x).sqrt();
+        let (from_small, from_large) = (y.atan2(x), y.atan2(x - 2.3));
+        let arc = |c: DVec3, r: f64, a0: f64, a1: f64| {
+            let n = 128;
+            (0..n).map(move |i| {
+                let a = a0 + (a1 - a0) * i as f64 / n as f64;
+                c + (u * a.cos() + v * a.sin()) * r
+            })
+        };
+        let outline: Vec<DVec3> = arc(small, 1.0, from_small, std::f64::consts::TAU - from_small)
+            .chain(arc(large, 1.5, -from_large, from_large))
+            .collect();
+        let (centroid, _, _) = polygon_centroid(&outline, normal).unwrap();
+        assert!(centroid.distance(small) > 1.0, "{centroid}");
+        assert!(polygon_pole(&outline, normal).unwrap().0.distance(large) < 0.25);
+        // From a point of the small disc, the climb ends at its centre; from one of the large
+        // disc, at the large one's.
+        for (from, centre, r) in [(small + v * 0.6, small, 1.0), (large - v * 0.9, large, 1.5)] {
+            let clearance = radii_about(&outline, from).0;
+            let found = lobe_centre(&outline, normal, from, clearance);
+            assert!(found.distance(centre) < 0.05 * r, "{found} from {from}: {centre}");
+        }
     }
 }
