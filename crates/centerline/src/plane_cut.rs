@@ -237,12 +237,17 @@ pub(crate) fn polygon_pole(points: &[DVec3], normal: DVec3) -> Option<(DVec3, f6
 
 /// The centre of the lobe of the closed planar polygon `points` that `p` (inside it, its
 /// distance from the edges `clearance`) lies in: the clearance climbed from `p`, in steps
-/// that halve when no direction of eight is clearer, down to a hundredth of where it began.
+/// that halve when no direction of eight is clearer, down to a hundredth of where it began
+/// (and at most `CLIMB` steps, whatever the polygon).
 pub(crate) fn lobe_centre(points: &[DVec3], normal: DVec3, mut p: DVec3, clearance: f64) -> DVec3 {
+    const CLIMB: usize = 256;
     let u = normal.any_orthonormal_vector();
     let v = normal.cross(u);
     let (mut c, mut step) = (clearance, 0.5 * clearance);
-    while step > 0.01 * clearance {
+    for _ in 0..CLIMB {
+        if step <= 0.01 * clearance {
+            break;
+        }
         let clearer = (0..8)
             .map(|k| {
                 let a = k as f64 * std::f64::consts::FRAC_PI_4;
