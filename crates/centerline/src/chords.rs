@@ -178,24 +178,31 @@ mod tests {
         (tube, topology, line, r)
     }
 
+    /// How far `p` is from the tube's true centerline, in radii.
+    fn off_axis(tube: &Tube, p: DVec3) -> f64 {
+        centerline_error(&[p.to_array()], &tube.truth, 0.0).all.max
+    }
+
+    /// Fills `line`'s chords: how many points it gains after its first, and the farthest of
+    /// them from the true centerline, in radii (infinite if none).
+    fn fill(tube: &Tube, topology: &Topology, line: &mut RawLine) -> (usize, f64) {
+        let n = line.points.len();
+        fill_chords(&tube.mesh, topology, line);
+        let added = line.points.len() - n;
+        let worst = line.points[1..=added].iter().map(|&p| off_axis(tube, p));
+        (added, worst.fold(if added == 0 { f64::INFINITY } else { 0.0 }, f64::max))
+    }
+
     #[test]
     fn a_chord_across_a_bend_is_filled_from_the_lumen() {
         // The helix's next points gone for 6 radii of arc: the chord's middle is about 0.9 r
         // off the axis.
         let (tube, topology, mut line, r) = chord_line(6.0);
-        let mesh = &tube.mesh;
-        let chord = |l: &RawLine| {
-            let mid = (l.points[0] + l.points[1]) / 2.0;
-            centerline_error(&[mid.to_array()], &tube.truth, 0.0).all.max
-        };
-        assert!(chord(&line) > 0.5, "the chord leaves the axis");
-        let n = line.points.len();
-        fill_chords(mesh, &topology, &mut line);
-        let added = line.points.len() - n;
+        let mid = (line.points[0] + line.points[1]) / 2.0;
+        assert!(off_axis(&tube, mid) > 0.5, "the chord leaves the axis");
+        let (added, worst) = fill(&tube, &topology, &mut line);
         assert!(added >= 8, "{added} cuts added");
-        let new: Vec<[f64; 3]> = line.points[1..=added].iter().map(|p| p.to_array()).collect();
-        let err = centerline_error(&new, &tube.truth, 0.0);
-        assert!(err.all.max < 0.05, "{err:?}");
+        assert!(worst < 0.05, "{worst} r off the axis");
         // In order from the first point, and no longer a long chord.
         let gaps = line.points[..added + 2].windows(2).map(|w| w[0].distance(w[1]));
         assert!(gaps.fold(0.0, f64::max) < 1.5 * r);
@@ -208,23 +215,17 @@ mod tests {
         // A chord of 2.5 radii whose far end is moved off the axis towards the bend's inner
         // wall: its middle is clear of the wall, the stretch by that end is not.
         let (tube, topology, mut line, r) = chord_line(2.5);
-        let mesh = &tube.mesh;
         let (a, b) = (line.points[0], line.points[1]);
-        let on_axis = |p: DVec3| centerline_error(&[p.to_array()], &tube.truth, 0.0).all.max;
         // Towards the inside of the bend: between the directions to the points either side.
         let inward = ((a - b).normalize() + (line.points[2] - b).normalize()).normalize();
         line.points[1] = b + 0.6 * r * inward;
         let b = line.points[1];
-        assert!(on_axis(b) > 0.55, "the end is off the axis");
+        assert!(off_axis(&tube, b) > 0.55, "the end is off the axis");
         let seeds = line.walls[0].iter().chain(&line.walls[1]).copied();
-        let (_, clearance) = nearest_vertex(mesh, &topology, (a + b) / 2.0, seeds).unwrap();
+        let (_, clearance) = nearest_vertex(&tube.mesh, &topology, (a + b) / 2.0, seeds).unwrap();
         assert!(clearance > CLEARANCE * r, "the middle is clear: {clearance}");
-        let n = line.points.len();
-        fill_chords(mesh, &topology, &mut line);
-        let added = line.points.len() - n;
+        let (added, worst) = fill(&tube, &topology, &mut line);
         assert!(added >= 2, "{added} cuts added");
-        let new: Vec<[f64; 3]> = line.points[1..=added].iter().map(|p| p.to_array()).collect();
-        let err = centerline_error(&new, &tube.truth, 0.0);
-        assert!(err.all.max < 0.05, "{err:?}");
+        assert!(worst < 0.05, "{worst} r off the axis");
     }
 }
