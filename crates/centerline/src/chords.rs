@@ -114,7 +114,7 @@ fn nears_wall(
     r: f64,
     start: VertexId,
 ) -> bool {
-    let n = ((a.distance(b) / (0.25 * r)).ceil() as usize).min(4 * MAX_CUTS);
+    let n = ((a.distance(b) / (0.25 * r)).ceil() as usize).min(MAX_SAMPLES);
     let mut v = start;
     (1..n).any(|k| match nearest_vertex(mesh, topology, a.lerp(b, k as f64 / n as f64), [v]) {
         Some((w, d)) => {
@@ -133,6 +133,10 @@ const CLEARANCE: f64 = 0.5;
 
 /// Most cuts across one chord (a degenerate branch's radius can be tiny).
 const MAX_CUTS: usize = 64;
+
+/// Most samples of one chord in the test for the wall (a quarter radius apart, where the
+/// cuts are half a radius apart).
+const MAX_SAMPLES: usize = 4 * MAX_CUTS;
 
 /// Faces a filling cut may walk: a loop round a bowel is a few hundred.
 const MAX_FACES: usize = 4096;

@@ -283,7 +283,13 @@ impl Surface<'_> {
         // A section that also spans a neighbouring limb (a U-turn whose limbs the surface
         // fuses) has its centroid between the two, outside the empty circle about the point
         // the cut was aimed at: the line keeps to that point's lobe, its centre by a climb.
+        // (The distance to the wall changes by at most the distance moved, so a centroid
+        // nearer `p` than half its own clearance is inside that circle, and most cuts skip
+        // the test.)
         let pole = pole.or_else(|| {
+            if 2.0 * centroid.distance(p) < clearance {
+                return None;
+            }
             let c = polygon_contains(&polygon, t, p).then(|| radii_about(&polygon, p).0)?;
             (centroid.distance(p) > c).then(|| lobe_centre(&polygon, t, p, c))
         });

@@ -127,6 +127,16 @@ impl SurfaceDistance {
     }
 }
 
+/// The index-to-world matrix (rows x, y, z) of [`voxelize_surface`]'s grid.
+pub fn grid_matrix(origin: [f64; 3], spacing: f64) -> [[f64; 4]; 3] {
+    [0, 1, 2].map(|r| {
+        let mut row = [0.0; 4];
+        row[r] = spacing;
+        row[3] = origin[r];
+        row
+    })
+}
+
 /// The inside of a closed surface sampled at the voxel centres of an axis-aligned grid:
 /// `labels[(k * dims[1] + j) * dims[0] + i]` is 1 where the centre `origin + spacing * (i, j,
 /// k)` is inside (crossings of the row's ray along x, counted in order). The grid covers the

@@ -29,7 +29,8 @@ mod real;
 
 pub use allocation::{largest_allocation, AllocationProbe};
 pub use geometry::{
-    mean_offset_in_radii, nearest_on, point_triangle_distance, voxelize_surface, SurfaceDistance,
+    grid_matrix, mean_offset_in_radii, nearest_on, point_triangle_distance, voxelize_surface,
+    SurfaceDistance,
 };
 pub use midline::{midline, parse_midline};
 pub use real::{real_data_dir, real_data_required, real_file, skip};

@@ -5,7 +5,7 @@
 use lumen_centerline::{extract_tree, Options};
 use lumen_mesh::{Diagnosis, Topology};
 use lumen_test_fixtures::{
-    mean_offset_in_radii, nearest_on, real_file, voxelize_surface, SurfaceDistance,
+    grid_matrix, mean_offset_in_radii, nearest_on, real_file, voxelize_surface, SurfaceDistance,
 };
 use lumen_volume::{read_volume, surface, Frame, ReadOptions, Selection, Side, Volume, VoxelData};
 
@@ -85,12 +85,7 @@ fn voxelized_intestines_follow_the_mesh_centerline() {
         let (dims, origin, labels) = voxelize_surface(&positions, &mesh.triangles, spacing);
         let volume = Volume {
             dims,
-            index_to_world: [0, 1, 2].map(|r| {
-                let mut row = [0.0; 4];
-                row[r] = spacing;
-                row[3] = origin[r];
-                row
-            }),
+            index_to_world: grid_matrix(origin, spacing),
             frame: Frame::Ras,
             data: VoxelData::from_u8(labels),
             segments: Vec::new(),
