@@ -93,6 +93,7 @@ pub(crate) fn sections_avoiding(
         let end = len;
         offsets.push(end as u32);
         for i in start..end {
+            prefetch_ahead(topology, &queue, i, len);
             // Branch-free: the neighbour is always written at the end of the queue and the
             // queue only grows when it was new. Whether a neighbour is new is a coin toss,
             // and a mispredicted branch per edge cost more than the whole rest of the loop.
@@ -177,6 +178,7 @@ pub(crate) fn joined_sections(
         offsets.push(end as u32);
         let a = start as u32;
         for i in a..end as u32 {
+            prefetch_ahead(topology, &queue, i as usize, len);
             dsu.push(i);
             let mut root = i;
             // The neighbour is written at the end of the queue whether new or not (a branch
@@ -213,6 +215,25 @@ pub(crate) fn joined_sections(
         offsets.push(queue.len() as u32);
     }
     (Sections { sections: Csr::from_parts(offsets, queue) }, Joins { pos, dsu, up })
+}
+
+/// How many vertices ahead of the front's current one the start of its run, and then the run
+/// itself, are asked for: the front visits the vertices in no order the memory knows, and
+/// without the hint each vertex waits for its loads in turn (1M colon, whole process: 0.93
+/// of the time; 4 and 12, 32 and 64 measured within 2% of it).
+const START_AHEAD: usize = 16;
+const RUN_AHEAD: usize = 8;
+
+/// Prefetches for the vertices `RUN_AHEAD` and `START_AHEAD` after position `i` of `queue`,
+/// where those are queued already (before `len`).
+#[inline]
+fn prefetch_ahead(topology: &Topology, queue: &[VertexId], i: usize, len: usize) {
+    if i + START_AHEAD < len {
+        topology.prefetch_run_start(queue[i + START_AHEAD]);
+    }
+    if i + RUN_AHEAD < len {
+        topology.prefetch_run(queue[i + RUN_AHEAD]);
+    }
 }
 
 #[cfg(test)]

@@ -122,6 +122,22 @@ impl Topology {
         }
     }
 
+    /// Asks the cache for where `v`'s run of neighbours starts (and its flags), a few
+    /// vertices before the front reaches it: a breadth-first front visits the vertices in no
+    /// order the memory knows, and waits on each of these loads otherwise.
+    #[inline]
+    pub fn prefetch_run_start(&self, v: VertexId) {
+        prefetch(self.vertex_half_edges.offsets_ptr(v.idx()));
+        prefetch(self.vertex_flags.as_ptr().wrapping_add(v.idx()));
+    }
+
+    /// Asks the cache for `v`'s run of neighbours itself (after [`Topology::prefetch_run_start`]
+    /// has had time to bring its start in).
+    #[inline]
+    pub fn prefetch_run(&self, v: VertexId) {
+        prefetch(self.vertex_half_edges.targets_ptr(v.idx()));
+    }
+
     /// Whether `v` is on at least one (non-degenerate) face.
     #[inline]
     pub fn is_used(&self, v: VertexId) -> bool {
@@ -164,4 +180,17 @@ fn check_indices(mesh: &Mesh) -> Result<Vec<FaceId>, MeshError> {
         .filter(|(_, t)| vertex_half_edges::is_degenerate(t))
         .map(|(f, _)| FaceId(f as u32))
         .collect())
+}
+
+/// A hint to load the cache line holding `p`; no-op off x86-64. Never faults, whatever `p`.
+#[inline(always)]
+pub(crate) fn prefetch<T>(p: *const T) {
+    #[cfg(target_arch = "x86_64")]
+    // SAFETY: a prefetch is a hint: it does not read `p` in the language's sense and never
+    // faults, whatever the address.
+    unsafe {
+        std::arch::x86_64::_mm_prefetch(p.cast::<i8>(), std::arch::x86_64::_MM_HINT_T0);
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = p;
 }

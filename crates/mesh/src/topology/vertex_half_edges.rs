@@ -34,6 +34,21 @@ impl VertexRuns {
         self.offsets[v] as usize..self.offsets[v + 1] as usize
     }
 
+    /// Where vertex `v`'s entry in the offsets is (for a prefetch; `v` may be out of range).
+    #[inline]
+    pub fn offsets_ptr(&self, v: usize) -> *const u32 {
+        self.offsets.as_ptr().wrapping_add(v)
+    }
+
+    /// Where vertex `v`'s run of targets starts (for a prefetch).
+    #[inline]
+    pub fn targets_ptr(&self, v: usize) -> *const VertexId {
+        match self.offsets.get(v) {
+            Some(&o) => self.targets.as_ptr().wrapping_add(o as usize),
+            None => self.targets.as_ptr(),
+        }
+    }
+
     #[inline]
     pub fn targets(&self, v: usize) -> &[VertexId] {
         &self.targets[self.range(v)]
