@@ -105,7 +105,10 @@ fn chord_cuts(mesh: &Mesh, topology: &Topology, line: &RawLine, i: usize) -> Opt
 /// Whether the chord from `a` to `b` comes nearer the wall than `CLEARANCE` radii anywhere,
 /// sampled every quarter radius, each sample's nearest vertex descended to from the last
 /// one's (from `start`): a chord that crosses the wall has a sample within an eighth of a
-/// radius and half an edge of it, however clear its midpoint is.
+/// radius of it, however clear its midpoint is, and that sample's nearest vertex is nearer
+/// than `CLEARANCE` radii where the faces are small against the radius. (Not on a coarse,
+/// flattened lumen: chords leaving the GCA small intestine by 0.5-2.3 mm pass as clear,
+/// their nearest vertices several millimetres off; docs/accuracy.md.)
 fn nears_wall(
     mesh: &Mesh,
     topology: &Topology,

@@ -220,7 +220,7 @@ pub(crate) fn joined_sections(
 /// How many vertices ahead of the front's current one the start of its run, and then the run
 /// itself, are asked for: the front visits the vertices in no order the memory knows, and
 /// without the hint each vertex waits for its loads in turn (1M colon, whole process: 0.93
-/// of the time; 4 and 12, 32 and 64 measured within 2% of it).
+/// of the time; the pairs from 12 and 4 to 64 and 32 tried in the same run gave 0.90-0.93).
 const START_AHEAD: usize = 16;
 const RUN_AHEAD: usize = 8;
 

@@ -7,8 +7,10 @@
 
 use std::path::Path;
 
-use lumen_test_fixtures::{grid_matrix, voxelize_surface};
-use lumen_volume::{write_volume, Frame, Volume, VoxelData};
+use lumen_volume::write_volume;
+
+#[path = "../tests/common/voxelized.rs"]
+mod voxelized;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -17,17 +19,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     };
     let spacing: f64 = spacing.parse()?;
     let mesh = lumen_io::read_mesh(Path::new(surface))?;
-    let positions: Vec<[f64; 3]> = mesh.positions.iter().map(|p| p.map(f64::from)).collect();
-    let (dims, origin, labels) = voxelize_surface(&positions, &mesh.triangles, spacing);
-    let inside = labels.iter().filter(|&&l| l == 1).count();
-    let volume = Volume {
-        dims,
-        index_to_world: grid_matrix(origin, spacing),
-        frame: Frame::Ras,
-        data: VoxelData::from_u8(labels),
-        segments: Vec::new(),
-    };
+    let volume = voxelized::voxelized(&mesh, spacing);
     write_volume(Path::new(out), &volume)?;
-    println!("{out}: {dims:?} voxels, {inside} inside");
+    let inside = volume.data.raw().iter().filter(|&&l| l == 1).count();
+    println!("{out}: {:?} voxels, {inside} inside", volume.dims);
     Ok(())
 }

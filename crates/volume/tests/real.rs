@@ -4,10 +4,12 @@
 
 use lumen_centerline::{extract_tree, Options};
 use lumen_mesh::{Diagnosis, Topology};
-use lumen_test_fixtures::{
-    grid_matrix, mean_offset_in_radii, nearest_on, real_file, voxelize_surface, SurfaceDistance,
-};
-use lumen_volume::{read_volume, surface, Frame, ReadOptions, Selection, Side, Volume, VoxelData};
+use lumen_test_fixtures::{mean_offset_in_radii, nearest_on, real_file, SurfaceDistance};
+use lumen_volume::{read_volume, surface, ReadOptions, Selection, Side};
+
+#[path = "common/voxelized.rs"]
+mod voxelized;
+use voxelized::voxelized;
 
 /// VMTK meshed the grid without its direction matrix (`TransformMatrix = -1 0 0 0 -1 0 0 0
 /// 1`), so its surface and centerline are ours with x and y negated.
@@ -80,16 +82,7 @@ fn voxelized_intestines_follow_the_mesh_centerline() {
         let mesh = lumen_io::read_mesh(&path).unwrap();
         let tree = extract_tree(&mesh, &Options::default()).unwrap().trunks();
         let trunk = &tree.branches[0];
-        let positions: Vec<[f64; 3]> = mesh.positions.iter().map(|p| p.map(f64::from)).collect();
-        let spacing = 1.0;
-        let (dims, origin, labels) = voxelize_surface(&positions, &mesh.triangles, spacing);
-        let volume = Volume {
-            dims,
-            index_to_world: grid_matrix(origin, spacing),
-            frame: Frame::Ras,
-            data: VoxelData::from_u8(labels),
-            segments: Vec::new(),
-        };
+        let volume = voxelized(&mesh, 1.0);
         let surface = surface(&volume, &Selection::NonZero).unwrap();
         let lines: Vec<Vec<([f64; 3], f64)>> = extract_tree(&surface, &Options::default())
             .unwrap()
