@@ -7,7 +7,7 @@ use rayon::prelude::*;
 use crate::centerline::{Centerline, Method};
 use crate::chords::fill_chords;
 use crate::clustering::EndSections;
-use crate::inscribed::wall_distance;
+use crate::inscribed::{nearest_vertex, wall_distance};
 use crate::plane_cut::{
     cut_polygon_edges, lobe_centre, polygon_centroid, polygon_contains, polygon_pole,
     polygon_section, radii_about, Plane,
@@ -32,6 +32,22 @@ const POINT_SMOOTHING: f64 = 2.0;
 const WAIST_CLEARANCE: f64 = 0.5;
 /// How much farther from the wall than the centroid a waisted section's pole must be.
 const CLEARER: f64 = 1.25;
+/// How far from its ring's centroid, in ring radii, a cut's centroid may lie. Farther, the
+/// cut is of another stretch: the passes walked it away across a tight bend or into the
+/// fused limb of a U-turn, and the ring, the front's own section there, is the better point
+/// (where it is clear of the wall; see `Surface::cut`).
+const RING_REACH: f64 = 0.75;
+/// Within this many ring radii (along the rings' centroids) of a run's end, a boundary loop's
+/// or a fork's, the rings are skewed against the sections (an oblique opening, the pieces of
+/// a splitting front): a cut may lie up to `END_REACH` ring radii from its ring, and one
+/// farther is dropped, not replaced by its ring, except next to a closed tube's far end (a
+/// single vertex, round which the rings are the cap's).
+const END_RADII: f64 = 4.0;
+const END_REACH: f64 = 1.5;
+/// A ring's centroid replaces a cut only where its nearest wall vertex is at least this many
+/// ring radii away: a ring across a bend or a fork can have its centroid at the wall or
+/// beyond it.
+const RING_CLEARANCE: f64 = 0.5;
 /// Largest move of an output point by the tilt correction, in local radii: on the
 /// lumen-synth colons from 100k triangles up every correction is below it, and it bounds
 /// what a noisy radius profile can do (on the 20k colon with its wall moved 0.2 mm out, the
@@ -110,6 +126,21 @@ pub(crate) fn refine(
 
     // Each station keeps its current point, or None once dropped.
     let stations = stations(&rings);
+    let mut arc = vec![0.0; rings.len()];
+    for k in 1..rings.len() {
+        arc[k] = arc[k - 1] + rings[k].0.distance(rings[k - 1].0);
+    }
+    let total = arc.last().copied().unwrap_or(0.0);
+    let tip = |e: End<'_>| matches!(e, End::Loop(vs) if vs.len() == 1);
+    // Per ring: how far from it a cut may lie, and whether the ring may stand in for one
+    // farther.
+    let reach = |k: usize| {
+        let nearer = if arc[k] < total - arc[k] { start } else { end };
+        match arc[k].min(total - arc[k]) > END_RADII * rings[k].1 {
+            true => Reach { radii: RING_REACH, ring_instead: true },
+            false => Reach { radii: END_REACH, ring_instead: tip(nearer) },
+        }
+    };
     let mut points: Vec<Option<DVec3>> = stations.iter().map(|&k| Some(rings[k].0)).collect();
     let mut radii: Vec<f64> = stations.iter().map(|&k| rings[k].1).collect();
     let mut areas: Vec<f64> = vec![0.0; stations.len()];
@@ -140,7 +171,7 @@ pub(crate) fn refine(
                 let k = stations[i];
                 let plane = Plane { origin: points[i].expect("kept"), normal: t };
                 let section = sections.as_csr().group(k);
-                surface.cut(section, rings[k], plane, bend, last)
+                surface.cut(section, rings[k], reach(k), plane, bend, last)
             })
             .collect();
         for ((&i, cut), &(t, _)) in kept.iter().zip(cuts).zip(&tangents) {
@@ -217,11 +248,14 @@ struct Surface<'a> {
 impl Surface<'_> {
     /// The cut of `plane` through the section `section` (whose ring is `ring`): its
     /// centroid, wall-aware, and (in the `last` pass) its radii and wall vertex; `None`
-    /// where the cut is lost or implausible.
+    /// where the cut is lost or implausible. A cut that is plausible but for lying beyond
+    /// `reach` of its ring gives way to the ring's centroid where `reach` allows and that
+    /// centroid is clear of the wall.
     fn cut(
         &self,
         section: &[VertexId],
         ring: (DVec3, f64),
+        reach: Reach,
         plane: Plane,
         bend: DVec3,
         last: bool,
@@ -248,15 +282,30 @@ impl Surface<'_> {
             (centroid, area) = wall;
         }
         let equivalent = (area / std::f64::consts::PI).sqrt();
-        // A cut far from its ring (the passes can walk a cut away along a dilated, bent
-        // stretch), much longer than it (the plane ran along the wall) or much smaller (it
-        // caught a pocket of the wall, not the lumen).
-        let plausible = centroid.distance(ring.0) < 1.5 * ring_r
-            && perimeter < 4.0 * std::f64::consts::TAU * ring_r
+        // A cut much longer than its ring (the plane ran along the wall) or much smaller (it
+        // caught a pocket of the wall, not the lumen), or far from it (below).
+        let sized = perimeter < 4.0 * std::f64::consts::TAU * ring_r
             && equivalent > 0.3 * ring_r
             && equivalent < 3.0 * ring_r;
-        if !plausible {
+        if !sized {
             return None;
+        }
+        if centroid.distance(ring.0) >= reach.radii * ring_r {
+            let clear = || {
+                nearest_vertex(mesh, topology, ring.0, [seed])
+                    .is_some_and(|(_, d)| d >= RING_CLEARANCE * ring_r)
+            };
+            if !(reach.ring_instead && clear()) {
+                return None;
+            }
+            let area = std::f64::consts::PI * ring_r * ring_r;
+            return Some(Cut {
+                centroid: ring.0,
+                radius: ring_r,
+                area,
+                wall: Some(seed),
+                pole: None,
+            });
         }
         if !last {
             return Some(Cut { centroid, radius: equivalent, area, wall: None, pole: None });
@@ -383,6 +432,15 @@ struct Cut {
     area: f64,
     wall: Option<VertexId>,
     pole: Option<DVec3>,
+}
+
+/// How far from its ring a station's cut may lie (`RING_REACH`, `END_REACH`).
+#[derive(Clone, Copy, Debug)]
+struct Reach {
+    /// In ring radii.
+    radii: f64,
+    /// Whether the ring's centroid stands in for a cut beyond that.
+    ring_instead: bool,
 }
 
 /// Inlet point, the kept stations, outlet point.

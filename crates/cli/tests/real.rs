@@ -412,3 +412,17 @@ fn the_transverse_colons_trunk_follows_its_sections_widest_lobe_as_given_and_sub
         }
     }
 }
+
+/// GCA 00060's rectum and sigmoid (A-DSJ): with its triangles split in four, cuts on its
+/// bends were walked across into the next limb, within the 1.5 ring radii then allowed, and
+/// the line crossed the bends (coverage 0.980 as given, 0.953 subdivided). Such cuts give way
+/// to their rings now.
+#[test]
+fn the_sigmoids_trunk_covers_its_midline_as_given_and_subdivided() {
+    let Some((mesh, midline)) = large_intestine_segment("A-DSJ", 0..=914) else { return };
+    let finer = subdivided(&mesh);
+    let covered = [&mesh, &finer].map(|m| midline_coverage(&mesh, &midline, &trunk_line(m, false)));
+    // Measured: 0.979 and 0.987 (0.979 and 0.952 before).
+    assert!(covered.iter().all(|&c| c >= 0.97), "{covered:?} of the midline covered");
+    assert!((covered[0] - covered[1]).abs() <= 0.015, "{covered:?}");
+}
