@@ -415,8 +415,7 @@ fn the_transverse_colons_trunk_follows_its_sections_widest_lobe_as_given_and_sub
 
 /// GCA 00060's rectum and sigmoid (A-DSJ): with its triangles split in four, cuts on its
 /// bends were walked across into the next limb, within the 1.5 ring radii then allowed, and
-/// the line crossed the bends (coverage 0.980 as given, 0.953 subdivided). Such cuts give way
-/// to their rings now.
+/// the line crossed the bends. Such cuts give way to their rings now.
 #[test]
 fn the_sigmoids_trunk_covers_its_midline_as_given_and_subdivided() {
     let Some((mesh, midline)) = large_intestine_segment("A-DSJ", 0..=914) else { return };
