@@ -132,8 +132,10 @@ pub(crate) fn cut_polygon_edges(
     Some(points)
 }
 
-/// A half-edge crossing the plane near `seed`: the seed's own edges, or those met while
-/// stepping to the neighbour nearest the plane.
+/// A half-edge crossing the plane near `seed`: of the seed's own edges, the one crossing
+/// nearest the plane's origin (the plane can pass through the seed's faces twice, beside a
+/// pocket of the wall, and the edges' order is the numbering's); failing those, the same from
+/// the neighbour nearest the plane, stepping on.
 fn first_crossing(
     mesh: &Mesh,
     topology: &Topology,
@@ -141,12 +143,23 @@ fn first_crossing(
     seed: VertexId,
     above: &impl Fn(u32) -> bool,
 ) -> Option<HalfEdgeId> {
-    let dist = |v: VertexId| plane.side(DVec3::from(mesh.position(v).map(f64::from))).abs();
+    let pos = |v: VertexId| DVec3::from(mesh.position(v).map(f64::from));
+    let dist = |v: VertexId| plane.side(pos(v)).abs();
     let mut v = seed;
     for _ in 0..64 {
         let side = above(v.0);
+        let (pv, dv) = (pos(v), plane.side(pos(v)));
         let targets = topology.targets_from(v);
-        if let Some(i) = targets.iter().position(|w| above(w.0) != side) {
+        let off = |w: VertexId| {
+            let (pw, dw) = (pos(w), plane.side(pos(w)));
+            (pv + (pw - pv) * (dv / (dv - dw))).distance_squared(plane.origin)
+        };
+        let crossing =
+            (0..targets.len()).filter(|&i| above(targets[i].0) != side).min_by(|&i, &j| {
+                let (a, b) = (targets[i], targets[j]);
+                off(a).total_cmp(&off(b)).then(a.0.cmp(&b.0))
+            });
+        if let Some(i) = crossing {
             return Some(topology.half_edges_from(v)[i]);
         }
         let next = topology.neighbours(v).min_by(|&a, &b| dist(a).total_cmp(&dist(b)))?;

@@ -425,3 +425,34 @@ fn the_sigmoids_trunk_covers_its_midline_as_given_and_subdivided() {
     assert!(covered.iter().all(|&c| c >= 0.97), "{covered:?} of the midline covered");
     assert!((covered[0] - covered[1]).abs() <= 0.015, "{covered:?}");
 }
+
+/// The 00020 ileum with its vertices and faces renumbered (a fixed shuffle): the same trunk.
+/// A cut's walk started at the seed's first edge across the plane, in the numbering's order;
+/// where the plane passes the seed's faces twice that picked another loop, and this trunk
+/// moved by 0.011 radii (or lost a point) under a renumbering.
+#[test]
+fn a_renumbered_ileum_gives_the_same_trunk() {
+    let Some(path) = real("gca00020_small_intestine_ileum.ply") else { return };
+    let mesh = lumen_io::read_mesh(&path).unwrap();
+    // A permutation from a linear congruential sequence: deterministic, far from the file's.
+    let shuffle = |n: usize, seed: u64| {
+        let mut keys: Vec<(u64, usize)> = (0..n)
+            .map(|i| ((i as u64 + seed).wrapping_mul(6364136223846793005).rotate_left(17), i))
+            .collect();
+        keys.sort_unstable();
+        keys.into_iter().map(|(_, i)| i).collect::<Vec<usize>>()
+    };
+    let order = shuffle(mesh.positions.len(), 1);
+    let mut new_index = vec![0u32; order.len()];
+    order.iter().enumerate().for_each(|(new, &old)| new_index[old] = new as u32);
+    let positions = order.iter().map(|&old| mesh.positions[old]).collect();
+    let faces = shuffle(mesh.triangles.len(), 2);
+    let triangles =
+        faces.iter().map(|&f| mesh.triangles[f].map(|v| new_index[v as usize])).collect();
+    let renumbered = lumen_mesh::Mesh::new(positions, triangles).unwrap();
+    let (a, b) = (trunk_line(&mesh, false), trunk_line(&renumbered, false));
+    assert_eq!(a.len(), b.len());
+    let radius = 11.0;
+    let moved = a.iter().zip(&b).map(|(p, q)| p.distance(*q)).fold(0.0, f64::max);
+    assert!(moved < 1e-9 * radius, "moved by {moved}");
+}
