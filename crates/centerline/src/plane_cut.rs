@@ -148,10 +148,12 @@ fn first_crossing(
     let mut v = seed;
     for _ in 0..64 {
         let side = above(v.0);
-        let (pv, dv) = (pos(v), plane.side(pos(v)));
+        let pv = pos(v);
+        let dv = plane.side(pv);
         let targets = topology.targets_from(v);
         let off = |w: VertexId| {
-            let (pw, dw) = (pos(w), plane.side(pos(w)));
+            let pw = pos(w);
+            let dw = plane.side(pw);
             (pv + (pw - pv) * (dv / (dv - dw))).distance_squared(plane.origin)
         };
         let crossing =

@@ -392,15 +392,28 @@ fn subdivided(mesh: &lumen_mesh::Mesh) -> lumen_mesh::Mesh {
     lumen_mesh::Mesh::new(positions, triangles).unwrap()
 }
 
+/// GCA 00060's segment `name` as given and [`subdivided`], and how much of its midline
+/// stretch `points` the trunk of each covers (scored on the surface as given).
+fn covered_as_given_and_subdivided(
+    name: &str,
+    points: std::ops::RangeInclusive<usize>,
+) -> Option<(lumen_mesh::Mesh, lumen_mesh::Mesh, [f64; 2])> {
+    let (mesh, midline) = large_intestine_segment(name, points)?;
+    let finer = subdivided(&mesh);
+    let covered = [&mesh, &finer].map(|m| midline_coverage(&mesh, &midline, &trunk_line(m, false)));
+    Some((mesh, finer, covered))
+}
+
 /// GCA 00060's transverse colon, a short bag whose sections have a second lobe beside the
 /// lumen: the area centroids sat in the waist between the lobes, half a radius off the
 /// authors' midline, and the coverage went with the triangulation (0.977 as given, 0.931 with
 /// the triangles split in four). Through the sections' widest lobes it is the same at both.
 #[test]
 fn the_transverse_colons_trunk_follows_its_sections_widest_lobe_as_given_and_subdivided() {
-    let Some((mesh, midline)) = large_intestine_segment("SF+-HF-", 1266..=1352) else { return };
-    let finer = subdivided(&mesh);
-    let covered = [&mesh, &finer].map(|m| midline_coverage(&mesh, &midline, &trunk_line(m, false)));
+    let Some((mesh, finer, covered)) = covered_as_given_and_subdivided("SF+-HF-", 1266..=1352)
+    else {
+        return;
+    };
     // Measured: 0.989 at both; through the waists 0.966 and 0.920.
     assert!(covered.iter().all(|&c| c >= 0.97), "{covered:?} of the midline covered");
     assert!((covered[0] - covered[1]).abs() <= 0.01, "{covered:?}");
@@ -418,9 +431,7 @@ fn the_transverse_colons_trunk_follows_its_sections_widest_lobe_as_given_and_sub
 /// the line crossed the bends. Such cuts give way to their rings now.
 #[test]
 fn the_sigmoids_trunk_covers_its_midline_as_given_and_subdivided() {
-    let Some((mesh, midline)) = large_intestine_segment("A-DSJ", 0..=914) else { return };
-    let finer = subdivided(&mesh);
-    let covered = [&mesh, &finer].map(|m| midline_coverage(&mesh, &midline, &trunk_line(m, false)));
+    let Some((_, _, covered)) = covered_as_given_and_subdivided("A-DSJ", 0..=914) else { return };
     // Measured: 0.979 and 0.987 (0.979 and 0.952 before).
     assert!(covered.iter().all(|&c| c >= 0.97), "{covered:?} of the midline covered");
     assert!((covered[0] - covered[1]).abs() <= 0.015, "{covered:?}");
@@ -434,7 +445,17 @@ fn the_sigmoids_trunk_covers_its_midline_as_given_and_subdivided() {
 fn a_renumbered_ileum_gives_the_same_trunk() {
     let Some(path) = real("gca00020_small_intestine_ileum.ply") else { return };
     let mesh = lumen_io::read_mesh(&path).unwrap();
-    // A permutation from a linear congruential sequence: deterministic, far from the file's.
+    let renumbered = renumbered(&mesh);
+    let (a, b) = (trunk_line(&mesh, false), trunk_line(&renumbered, false));
+    assert_eq!(a.len(), b.len());
+    // A billionth of the ileum's radius, about 11 mm.
+    let moved = a.iter().zip(&b).map(|(p, q)| p.distance(*q)).fold(0.0, f64::max);
+    assert!(moved < 1e-9 * 11.0, "moved by {moved}");
+}
+
+/// `mesh` with its vertices and its faces in another order (fixed shuffles from a linear
+/// congruential sequence, far from the file's): the same surface, numbered otherwise.
+fn renumbered(mesh: &lumen_mesh::Mesh) -> lumen_mesh::Mesh {
     let shuffle = |n: usize, seed: u64| {
         let mut keys: Vec<(u64, usize)> = (0..n)
             .map(|i| ((i as u64 + seed).wrapping_mul(6364136223846793005).rotate_left(17), i))
@@ -449,10 +470,5 @@ fn a_renumbered_ileum_gives_the_same_trunk() {
     let faces = shuffle(mesh.triangles.len(), 2);
     let triangles =
         faces.iter().map(|&f| mesh.triangles[f].map(|v| new_index[v as usize])).collect();
-    let renumbered = lumen_mesh::Mesh::new(positions, triangles).unwrap();
-    let (a, b) = (trunk_line(&mesh, false), trunk_line(&renumbered, false));
-    assert_eq!(a.len(), b.len());
-    let radius = 11.0;
-    let moved = a.iter().zip(&b).map(|(p, q)| p.distance(*q)).fold(0.0, f64::max);
-    assert!(moved < 1e-9 * radius, "moved by {moved}");
+    lumen_mesh::Mesh::new(positions, triangles).unwrap()
 }
