@@ -496,7 +496,22 @@ impl FrontTree {
 fn mean_edge_length(mesh: &Mesh, topology: &Topology, pieces: &Csr<VertexId>) -> f64 {
     let (mut sum, mut count) = (0.0, 0usize);
     for piece in pieces.iter().step_by(16) {
-        for &v in piece {
+        for (i, &v) in piece.iter().enumerate() {
+            // The pieces lie all along the tube, far apart in memory: without the hints
+            // (as the front's, a few vertices ahead) each vertex waits for its run in turn.
+            if let Some(&ahead) = piece.get(i + 16) {
+                topology.prefetch_run_start(ahead);
+            }
+            if let Some(&ahead) = piece.get(i + 8) {
+                topology.prefetch_run(ahead);
+                topology.prefetch_position(mesh, ahead);
+            }
+            if let Some(&ahead) = piece.get(i + 4) {
+                topology
+                    .targets_from(ahead)
+                    .iter()
+                    .for_each(|&w| topology.prefetch_position(mesh, w));
+            }
             let p = mesh.position(v);
             topology.for_each_neighbour(v, |w| {
                 let q = mesh.position(w);

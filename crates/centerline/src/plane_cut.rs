@@ -80,9 +80,9 @@ pub(crate) fn cut_polygon_edges(
 
     let start = first_crossing(mesh, topology, plane, seed, &above)?;
     // The entry edge u -> v of the current face, with its ends' positions and sides, carried
-    // from face to face so each step loads only the face's third vertex. The twins of the
-    // face's edges are loaded with the face, before the exit is known: the walk is a chain
-    // of dependent loads, and this takes one link out of it.
+    // from face to face so each step loads only the face's third vertex, and that from the
+    // run where the twin was found where it can (`apex`): the walk is a chain of dependent
+    // loads, and the face's indices were a link of it.
     let t0 = tri[start.face().idx()];
     let (mut u, mut v) = (t0[start.corner() as usize], t0[start.next().corner() as usize]);
     let (mut pu, mut pv) = (pos(u), pos(v));
@@ -93,25 +93,35 @@ pub(crate) fn cut_polygon_edges(
         e.push([u, v]);
     }
     let mut entry = start;
+    let mut apex = VertexId::NONE;
     loop {
-        let f = entry.face().idx();
-        let t = tri[f];
-        // Faces that disagree on orientation pair an edge with one running the same way.
-        if t[entry.corner() as usize] != u {
-            (u, v, pu, pv, du, dv) = (v, u, pv, pu, dv, du);
-        }
-        let w = t[(entry.corner() as usize + 2) % 3];
+        let w = if apex != VertexId::NONE {
+            apex.0
+        } else {
+            let t = tri[entry.face().idx()];
+            // Faces that disagree on orientation pair an edge with one running the same way.
+            if t[entry.corner() as usize] != u {
+                (u, v, pu, pv, du, dv) = (v, u, pv, pu, dv, du);
+            }
+            t[(entry.corner() as usize + 2) % 3]
+        };
         let pw = pos(w);
         let dw = plane.side(pw);
         // The plane leaves the face through v -> w, or else through w -> u.
         let through_vw = (dw >= 0.0) == (du >= 0.0);
-        let exit = if through_vw { entry.next() } else { entry.next().next() };
-        let twin = topology.twin(mesh, exit);
+        let (exit, from, to) =
+            if through_vw { (entry.next(), v, w) } else { (entry.next().next(), w, u) };
+        let twin;
+        (twin, apex) = topology.twin_and_apex(mesh, exit, VertexId(from), VertexId(to));
         if twin.is_none() || points.len() > max_faces {
             return None;
         }
         if twin == start {
             break;
+        }
+        if apex != VertexId::NONE {
+            // The next face's third vertex, and the run the next step may search.
+            topology.prefetch_vertex(mesh, apex);
         }
         // The twin runs the other way: w -> v, or u -> w.
         if through_vw {

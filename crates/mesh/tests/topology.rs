@@ -131,6 +131,20 @@ fn assert_matches_reference(mesh: &Mesh) {
         let h = HalfEdgeId(h);
         assert_eq!(topo.edge_face_count(mesh, h), r.edge_faces[h.idx()].min(255), "faces on {h}");
         assert_eq!(topo.twin(mesh, h), r.twins[h.idx()], "twin of {h}");
+        let t = mesh.triangles[h.face().idx()];
+        if t[0] != t[1] && t[1] != t[2] && t[0] != t[2] {
+            let c = h.corner() as usize;
+            let (origin, target) = (VertexId(t[c]), VertexId(t[(c + 1) % 3]));
+            let (twin, apex) = topo.twin_and_apex(mesh, h, origin, target);
+            assert_eq!(twin, r.twins[h.idx()], "twin of {h} with its apex");
+            // Where an apex is given, the twin runs target -> origin and the apex is the
+            // twin face's third corner.
+            if apex != VertexId::NONE {
+                let g = mesh.triangles[twin.face().idx()];
+                let k = twin.corner() as usize;
+                assert_eq!([g[k], g[(k + 1) % 3], g[(k + 2) % 3]], [target.0, origin.0, apex.0]);
+            }
+        }
     }
     let loops: Vec<Vec<u32>> =
         topo.boundary_loops().iter().map(|l| l.iter().map(|v| v.0).collect()).collect();
@@ -218,4 +232,21 @@ fn large_grid_matches_reference() {
     // Big enough that rayon splits the work across threads.
     let drop: Vec<bool> = (0..2 * 60 * 60).map(|i| i % 37 == 0).collect();
     assert_matches_reference(&holey_grid(60, 60, &drop));
+}
+
+#[test]
+fn a_consistent_grid_gives_the_apex_of_every_twin_from_an_inner_vertex() {
+    // At a boundary vertex the twin comes from the general search, without its apex.
+    let mesh = holey_grid(8, 8, &[]);
+    let topo = Topology::build(&mesh).unwrap();
+    let inner = |v: u32| (1..8).contains(&(v % 9)) && (1..8).contains(&(v / 9));
+    let (mut from_inner, mut given) = (0, 0);
+    for h in (0..mesh.triangles.len() as u32 * 3).map(HalfEdgeId) {
+        let t = mesh.triangles[h.face().idx()];
+        let c = h.corner() as usize;
+        let (origin, target) = (VertexId(t[c]), VertexId(t[(c + 1) % 3]));
+        from_inner += inner(origin.0) as usize;
+        given += (topo.twin_and_apex(&mesh, h, origin, target).1 != VertexId::NONE) as usize;
+    }
+    assert_eq!((given, from_inner), (from_inner, 7 * 7 * 6));
 }

@@ -84,6 +84,48 @@ impl Topology {
         twins::twin(mesh, &self.vertex_half_edges, &self.vertex_flags, h).0
     }
 
+    /// [`Topology::twin`] of `h`, which leaves `origin` for `target` (its face not degenerate),
+    /// with the twin face's third corner (the vertex off the edge) where the faces agree on
+    /// orientation and it can be read from `origin`'s run, else [`VertexId::NONE`]: a walk
+    /// from face to face then never loads a face's indices.
+    #[inline]
+    pub fn twin_and_apex(
+        &self,
+        mesh: &Mesh,
+        h: HalfEdgeId,
+        origin: VertexId,
+        target: VertexId,
+    ) -> (HalfEdgeId, VertexId) {
+        twins::twin_and_apex(
+            mesh,
+            &self.vertex_half_edges,
+            &self.vertex_flags,
+            h,
+            origin.idx(),
+            target,
+        )
+    }
+
+    /// Asks the cache for `v`'s position in `mesh`.
+    #[inline]
+    pub fn prefetch_position(&self, mesh: &Mesh, v: VertexId) {
+        prefetch(mesh.positions.as_ptr().wrapping_add(v.idx()));
+    }
+
+    /// Asks the cache for `v`'s position in `mesh` and its whole run (all three arrays): what
+    /// a walk across faces reads at a new vertex. Reads where the run starts, so `v` must be
+    /// a vertex of the mesh.
+    #[inline]
+    pub fn prefetch_vertex(&self, mesh: &Mesh, v: VertexId) {
+        self.prefetch_position(mesh, v);
+        prefetch(self.vertex_flags.as_ptr().wrapping_add(v.idx()));
+        let runs = &self.vertex_half_edges;
+        let start = runs.range(v.idx()).start;
+        prefetch(runs.prevs.as_ptr().wrapping_add(start));
+        prefetch(runs.targets.as_ptr().wrapping_add(start));
+        prefetch(runs.half_edges.as_ptr().wrapping_add(start));
+    }
+
     /// How many faces share the edge of `h` (0 on a degenerate face).
     #[inline]
     pub fn edge_face_count(&self, mesh: &Mesh, h: HalfEdgeId) -> u32 {

@@ -78,6 +78,33 @@ pub(crate) fn twin(
     twin_in_run(out, v, w, h)
 }
 
+/// [`twin`] of `h`, which leaves `v` for `w` on a non-degenerate face, and the twin face's
+/// third corner where it is known without loading that face (else `VertexId::NONE`).
+///
+/// Where `v` is not flagged [`SLOW`] and the twin runs the other way (the faces agree on
+/// orientation), the run entry that holds the twin's successor also names its target, the
+/// twin face's corner off the edge. A walk across faces then needs no face's indices: one
+/// dependent load fewer per face (the run's three arrays are asked for together).
+#[inline]
+pub(crate) fn twin_and_apex(
+    mesh: &Mesh,
+    out: &VertexRuns,
+    flags: &[u8],
+    h: HalfEdgeId,
+    v: usize,
+    w: VertexId,
+) -> (HalfEdgeId, VertexId) {
+    if flags[v] & SLOW == 0 {
+        let r = out.range(v);
+        super::prefetch(out.targets.as_ptr().wrapping_add(r.start));
+        super::prefetch(out.half_edges.as_ptr().wrapping_add(r.start));
+        if let Some(i) = out.prevs[r.clone()].iter().position(|&p| p == w) {
+            return (out.half_edges[r.start + i].prev(), out.targets[r.start + i]);
+        }
+    }
+    (twin(mesh, out, flags, h).0, VertexId::NONE)
+}
+
 /// Whether the prevs of a run are its targets in some order, each once: the faces round the
 /// vertex close up, consistently oriented, and every edge at it has two faces. The common case,
 /// checked without a branch per entry for runs of up to [`FAN`] (a branch on each comparison
