@@ -15,34 +15,34 @@ pub fn declared_frame(path: &Path) -> Option<&'static str> {
         let value: serde_json::Value = serde_json::from_slice(&std::fs::read(path).ok()?).ok()?;
         return named(value["summary"]["frame"].as_str()?);
     }
-    // Every format keeps it in its first bytes.
+    // Every format keeps it in its first bytes. Only the region that can hold it is read as
+    // text: a binary file's 64 KiB read lossily cost half a millisecond a file.
     let mut head = Vec::new();
     std::fs::File::open(path).ok()?.take(64 * 1024).read_to_end(&mut head).ok()?;
-    let text = String::from_utf8_lossy(&head);
-    let region = if name.ends_with(".vtp") {
+    let region: &[u8] = if name.ends_with(".vtp") {
+        let text = String::from_utf8_lossy(&head);
         let after = &text[text.find("Name=\"SPACE\"")?..];
         let body = &after[after.find('>')? + 1..after.find("</Array>")?];
         let bytes: Vec<u8> = body.split_whitespace().map_while(|b| b.parse().ok()).collect();
         return named(std::str::from_utf8(bytes.split(|&b| b == 0).next()?).ok()?);
     } else if name.ends_with(".ply") {
-        &text[..text.find("end_header")?]
+        &head[..head.windows(10).position(|w| w == b"end_header")?]
     } else if name.ends_with(".obj") {
         // The leading comment lines, each with its own line ending (CRLF included).
-        let end: usize =
-            text.split_inclusive('\n').take_while(|l| l.starts_with('#')).map(str::len).sum();
-        &text[..end]
+        let end: usize = head
+            .split_inclusive(|&b| b == b'\n')
+            .take_while(|l| l.starts_with(b"#"))
+            .map(<[u8]>::len)
+            .sum();
+        &head[..end]
     } else if name.ends_with(".stl") {
-        // The 80-byte header of a binary STL, or an ASCII STL's first line; sliced on
-        // character boundaries (the lossy text's bytes are not the file's).
-        let line = text.split('\n').next().unwrap_or("");
-        let mut end = line.len().min(80);
-        while !line.is_char_boundary(end) {
-            end -= 1;
-        }
-        &line[..end]
+        // The 80-byte header of a binary STL, or an ASCII STL's first line.
+        let line = head.split(|&b| b == b'\n').next().unwrap_or(&[]);
+        &line[..line.len().min(80)]
     } else {
         return None;
     };
+    let region = String::from_utf8_lossy(region);
     let at = region.find("SPACE=")? + "SPACE=".len();
     named(region.get(at..at + 3)?)
 }
