@@ -112,7 +112,7 @@ pub(crate) fn cut_polygon_edges(
         let (exit, from, to) =
             if through_vw { (entry.next(), v, w) } else { (entry.next().next(), w, u) };
         let twin;
-        (twin, apex) = topology.twin_and_apex(mesh, exit, VertexId(from), VertexId(to));
+        (twin, apex) = topology.twin_and_apex(exit, VertexId(from), VertexId(to));
         if twin.is_none() || points.len() > max_faces {
             return None;
         }

@@ -135,7 +135,7 @@ fn assert_matches_reference(mesh: &Mesh) {
         if t[0] != t[1] && t[1] != t[2] && t[0] != t[2] {
             let c = h.corner() as usize;
             let (origin, target) = (VertexId(t[c]), VertexId(t[(c + 1) % 3]));
-            let (twin, apex) = topo.twin_and_apex(mesh, h, origin, target);
+            let (twin, apex) = topo.twin_and_apex(h, origin, target);
             assert_eq!(twin, r.twins[h.idx()], "twin of {h} with its apex");
             // Where an apex is given, the twin runs target -> origin and the apex is the
             // twin face's third corner.
@@ -246,7 +246,7 @@ fn a_consistent_grid_gives_the_apex_of_every_twin_from_an_inner_vertex() {
         let c = h.corner() as usize;
         let (origin, target) = (VertexId(t[c]), VertexId(t[(c + 1) % 3]));
         from_inner += inner(origin.0) as usize;
-        given += (topo.twin_and_apex(&mesh, h, origin, target).1 != VertexId::NONE) as usize;
+        given += (topo.twin_and_apex(h, origin, target).1 != VertexId::NONE) as usize;
     }
     assert_eq!((given, from_inner), (from_inner, 7 * 7 * 6));
 }

@@ -91,19 +91,11 @@ impl Topology {
     #[inline]
     pub fn twin_and_apex(
         &self,
-        mesh: &Mesh,
         h: HalfEdgeId,
         origin: VertexId,
         target: VertexId,
     ) -> (HalfEdgeId, VertexId) {
-        twins::twin_and_apex(
-            mesh,
-            &self.vertex_half_edges,
-            &self.vertex_flags,
-            h,
-            origin.idx(),
-            target,
-        )
+        twins::twin_and_apex(&self.vertex_half_edges, &self.vertex_flags, h, origin.idx(), target)
     }
 
     /// Asks the cache for `v`'s position in `mesh`.

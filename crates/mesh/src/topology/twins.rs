@@ -54,9 +54,6 @@ pub(crate) fn twin_in_run(
 }
 
 /// [`twin_in_run`] for any half-edge of `mesh`: (NONE, 0) on a degenerate face.
-///
-/// At a vertex not flagged [`SLOW`] every edge has two faces, one each way, so the twin is the
-/// face whose prev is `w`, found in one scan.
 #[inline]
 pub(crate) fn twin(
     mesh: &Mesh,
@@ -70,39 +67,46 @@ pub(crate) fn twin(
     }
     let c = h.corner() as usize;
     let (v, w) = (t[c] as usize, VertexId(t[(c + 1) % 3]));
-    if flags[v] & SLOW == 0 {
-        if let Some(i) = out.prevs(v).iter().position(|&p| p == w) {
-            return (out.half_edges(v)[i].prev(), 2);
-        }
+    match coming_in(out, flags, v, w) {
+        Some(i) => (out.half_edges(v)[i].prev(), 2),
+        None => twin_in_run(out, v, w, h),
     }
-    twin_in_run(out, v, w, h)
 }
 
 /// [`twin`] of `h`, which leaves `v` for `w` on a non-degenerate face, and the twin face's
 /// third corner where it is known without loading that face (else `VertexId::NONE`).
 ///
-/// Where `v` is not flagged [`SLOW`] and the twin runs the other way (the faces agree on
-/// orientation), the run entry that holds the twin's successor also names its target, the
-/// twin face's corner off the edge. A walk across faces then needs no face's indices: one
-/// dependent load fewer per face (the run's three arrays are asked for together).
+/// Where [`coming_in`] finds the twin, the run entry that holds the twin's successor also
+/// names its target, the twin face's corner off the edge. A walk across faces then needs no
+/// face's indices: one dependent load fewer per face (the run's three arrays are asked for
+/// together).
 #[inline]
 pub(crate) fn twin_and_apex(
-    mesh: &Mesh,
     out: &VertexRuns,
     flags: &[u8],
     h: HalfEdgeId,
     v: usize,
     w: VertexId,
 ) -> (HalfEdgeId, VertexId) {
-    if flags[v] & SLOW == 0 {
-        let r = out.range(v);
-        super::prefetch(out.targets.as_ptr().wrapping_add(r.start));
-        super::prefetch(out.half_edges.as_ptr().wrapping_add(r.start));
-        if let Some(i) = out.prevs[r.clone()].iter().position(|&p| p == w) {
-            return (out.half_edges[r.start + i].prev(), out.targets[r.start + i]);
-        }
+    let start = out.range(v).start;
+    super::prefetch(out.targets.as_ptr().wrapping_add(start));
+    super::prefetch(out.half_edges.as_ptr().wrapping_add(start));
+    match coming_in(out, flags, v, w) {
+        Some(i) => (out.half_edges[start + i].prev(), out.targets[start + i]),
+        None => (twin_in_run(out, v, w, h).0, VertexId::NONE),
     }
-    (twin(mesh, out, flags, h).0, VertexId::NONE)
+}
+
+/// Where in `v`'s run the face coming in from `w` is, at a vertex not flagged [`SLOW`]: there
+/// every edge has two faces, one each way, so that face holds the twin of `v -> w`, found in
+/// one scan. `None` elsewhere, or where no face comes in from `w` (faces that disagree on
+/// orientation, a boundary edge): [`twin_in_run`] decides.
+#[inline]
+fn coming_in(out: &VertexRuns, flags: &[u8], v: usize, w: VertexId) -> Option<usize> {
+    if flags[v] & SLOW != 0 {
+        return None;
+    }
+    out.prevs(v).iter().position(|&p| p == w)
 }
 
 /// Whether the prevs of a run are its targets in some order, each once: the faces round the
