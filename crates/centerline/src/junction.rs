@@ -7,10 +7,11 @@ use lumen_mesh::{Mesh, Topology};
 use crate::inscribed::wall_distance;
 use crate::raw_line::RawLine;
 
-/// The junction of a parent and its children: where their axes meet, if that is near the
-/// split and well inside the parent (at least half its radius from the nearest wall vertex:
-/// the axes of real branches meet in the parent's lumen); else the first of the front's last
-/// piece before the split and the parent's points back from there that is.
+/// The junction of a parent and its children: where their axes meet, if they do (each within
+/// half its radius of the point), near the split and well inside the parent (at least half
+/// its radius from the nearest wall vertex: the axes of real branches meet in the parent's
+/// lumen); else the first of the front's last piece before the split and the parent's points
+/// back from there that is.
 pub(crate) fn junction(
     mesh: &Mesh,
     topology: &Topology,
@@ -31,7 +32,7 @@ pub(crate) fn junction(
 }
 
 /// The point nearest (least squares) to the axes of a parent and its children near the fork,
-/// or `None` when the axes are too near parallel to pin it down.
+/// or `None` when the axes are too near parallel to pin it down or pass each other.
 ///
 /// The front splits past the fork itself, where the two children's walls part (for children
 /// of radius r at half-angle α, r / sin α beyond it), and the parent's last sections there
@@ -39,13 +40,13 @@ pub(crate) fn junction(
 /// axis is a line through its branch's points a little way from the split (the parent's from
 /// 2 to 5 radii before its end, each child's from 0.5 to 3.5 radii after its start).
 fn junction_point(parent: &RawLine, children: &[&RawLine]) -> Option<DVec3> {
-    let mut lines = vec![axis(parent, true)?];
+    let mut lines = vec![(axis(parent, true)?, inner_median(parent))];
     for child in children {
-        lines.push(axis(child, false)?);
+        lines.push((axis(child, false)?, inner_median(child)));
     }
     // Σ (I - d dᵀ) J = Σ (I - d dᵀ) c over the lines (c, d).
     let (mut m, mut rhs) = (DMat3::ZERO, DVec3::ZERO);
-    for &(c, d) in &lines {
+    for &((c, d), _) in &lines {
         let p = DMat3::IDENTITY - outer(d, d);
         m += p;
         rhs += p * c;
@@ -55,8 +56,17 @@ fn junction_point(parent: &RawLine, children: &[&RawLine]) -> Option<DVec3> {
     if m.determinant().abs() < 1e-6 * scale.powi(3) {
         return None;
     }
-    Some(m.inverse() * rhs)
+    let j = m.inverse() * rhs;
+    // Axes that pass each other (a bowel's loop beside itself, whose bend split the front)
+    // meet nowhere: the least-squares point lies between them, off every branch.
+    let meet = lines.iter().all(|&((c, d), r)| (j - c).reject_from(d).length() <= MEET * r);
+    meet.then_some(j)
 }
+
+/// How far, in its branch's radii, each axis may pass from the junction they give: on the
+/// lumen-synth forks and the VMTK and Gmsh vessels at most 0.33; on the GCA 00090 small
+/// intestine's loops 1.2 to 2.5.
+const MEET: f64 = 0.5;
 
 /// A branch's axis near one of its ends (`at_end`: the last point, else the first): the
 /// mean of its inner points in the window and the direction from the nearer half's mean to
@@ -242,6 +252,23 @@ mod tests {
         // On the right side, only those nearer than the reach go.
         let near = (0..51).filter(|&i| parent.points[i].distance(j) >= 10.0).count();
         assert_eq!(trimmed(&parent, j, 10.0, true, |_| true), near.min(50));
+    }
+
+    #[test]
+    fn axes_that_pass_each_other_give_no_junction() {
+        // The parent runs along x to x = 100; a child leaves its end at 40 degrees to it.
+        let parent = line(51);
+        let child = |lift: f64| {
+            let d = DVec3::new(40f64.to_radians().cos(), 40f64.to_radians().sin(), 0.0);
+            let mut c = line(30);
+            c.points = (0..30).map(|i| DVec3::new(100.0, 0.0, lift) + d * (2 * i) as f64).collect();
+            c
+        };
+        // In the parent's plane the axes meet at the child's start.
+        let j = junction_point(&parent, &[&child(0.0)]).expect("the axes meet");
+        assert!(j.distance(DVec3::new(100.0, 0.0, 0.0)) < 1e-9, "{j}");
+        // Two radii above it they pass each other: the nearest point is a radius from both.
+        assert_eq!(junction_point(&parent, &[&child(10.0)]), None);
     }
 
     #[test]

@@ -437,6 +437,26 @@ fn the_sigmoids_trunk_covers_its_midline_as_given_and_subdivided() {
     assert!((covered[0] - covered[1]).abs() <= 0.015, "{covered:?}");
 }
 
+/// GCA 00090's small intestine with its triangles split in 16: at a loop that lies beside
+/// itself, the front's split put the junction where the branches' axes came nearest, between
+/// the loop's two limbs and a radius off both, and the trunk lost the 130 mm of loop between.
+/// Such axes do not meet, and the junction is the front's own.
+#[test]
+fn the_small_intestines_trunk_covers_its_midline_as_given_and_subdivided_twice() {
+    let (Some(surface), Some(midline)) =
+        (real("gca00090_small_intestine_20k.ply"), midline("gca00090_small_intestine_path.jsn"))
+    else {
+        return;
+    };
+    let mesh = lumen_io::read_mesh(&surface).unwrap();
+    let finer = subdivided(&subdivided(&mesh));
+    let covered = [&mesh, &finer].map(|m| midline_coverage(&mesh, &midline, &trunk_line(m, false)));
+    // Measured: 0.909 and 0.913 (0.909 and 0.883 before; by the shared scorer, which gives a
+    // point no vertex is nearest to its neighbours' radius, 0.946 and 0.951, 0.920 before).
+    assert!(covered.iter().all(|&c| c >= 0.9), "{covered:?} of the midline covered");
+    assert!((covered[0] - covered[1]).abs() <= 0.01, "{covered:?}");
+}
+
 /// The 00020 ileum with its vertices and faces renumbered (a fixed shuffle): the same trunk.
 /// A cut's walk started at the seed's first edge across the plane, in the numbering's order;
 /// where the plane passes the seed's faces twice that picked another loop, and this trunk
