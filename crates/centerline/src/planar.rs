@@ -13,6 +13,7 @@ use crate::plane_cut::{
     polygon_section, radii_about, Plane,
 };
 use crate::raw_line::RawLine;
+use crate::revisits::drop_revisits;
 use crate::sections::Sections;
 use crate::smooth::{smooth, smooth_tilted};
 use crate::wall::wall_section;
@@ -349,18 +350,19 @@ impl Surface<'_> {
 /// The refined points smoothed, kept in the bounding box, with their inscribed radii.
 pub(crate) fn finish(mesh: &Mesh, topology: &Topology, mut raw: RawLine) -> Centerline {
     fill_chords(mesh, topology, &mut raw);
+    for &(centroid, pole) in &raw.crescents {
+        if let Some(k) = raw.points.iter().position(|p| *p == centroid) {
+            // A pole does not move with its cut's tilt as a centroid does.
+            (raw.points[k], raw.normals[k]) = (pole, DVec3::ZERO);
+        }
+    }
+    drop_revisits(&mut raw);
     // The points themselves smoothed over two radii either way: on folds and on coarse
     // meshes the cuts' errors alternate from station to station and average out, and on a
     // fold's flank a cut shifts with any tilt of its plane, so the fit takes that shift in
     // and the flanks count for less.
-    let mut points = raw.points;
-    let mut normals = raw.normals;
-    for (centroid, pole) in raw.crescents {
-        if let Some(k) = points.iter().position(|p| *p == centroid) {
-            // A pole does not move with its cut's tilt as a centroid does.
-            (points[k], normals[k]) = (pole, DVec3::ZERO);
-        }
-    }
+    let points = raw.points;
+    let normals = raw.normals;
     debug_assert_eq!(points.len(), normals.len());
     // The fit that takes each cut's tilt shift in (see `tilt_sensitivity`) moves a point
     // from the plain fit's by the error it models, a fraction of a percent of the radius on

@@ -30,6 +30,15 @@ impl RawLine {
         self.normals.insert(i, DVec3::ZERO);
     }
 
+    /// Takes point `i` off the line.
+    pub fn remove(&mut self, i: usize) {
+        self.points.remove(i);
+        self.radii.remove(i);
+        self.areas.remove(i);
+        self.walls.remove(i);
+        self.normals.remove(i);
+    }
+
     /// The points from `k` on, taken off this line (the crescents go to both: each line
     /// finds its own by position).
     pub fn split_off(&mut self, k: usize) -> RawLine {

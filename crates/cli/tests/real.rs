@@ -437,6 +437,26 @@ fn the_sigmoids_trunk_covers_its_midline_as_given_and_subdivided() {
     assert!((covered[0] - covered[1]).abs() <= 0.015, "{covered:?}");
 }
 
+/// GCA 00090's large intestine with its triangles split in four: a cut beside the caecum,
+/// plausible for its wide ring, had its pole in lumen the line comes to 80 midline points
+/// on, and the line ran out to it and back (1.134 times the midline's length). A point that
+/// revisits the line elsewhere is dropped.
+#[test]
+fn the_large_intestines_trunk_runs_its_caecum_once_subdivided() {
+    let (Some(surface), Some(midline)) =
+        (real("gca00090_large_intestine_20k.ply"), midline("gca00090_large_intestine_path.jsn"))
+    else {
+        return;
+    };
+    let mesh = lumen_io::read_mesh(&surface).unwrap();
+    let line = trunk_line(&subdivided(&mesh), false);
+    let ratio = polyline_length(&line) / polyline_length(&midline);
+    let covered = midline_coverage(&mesh, &midline, &line);
+    // Measured: 1.081 and 0.978 (1.134 and 0.971 before).
+    assert!(ratio < 1.1, "length {ratio} of the midline's");
+    assert!(covered >= 0.95, "{covered} of the midline covered");
+}
+
 /// GCA 00090's small intestine with its triangles split in 16: at a loop that lies beside
 /// itself, the front's split put the junction where the branches' axes came nearest, between
 /// the loop's two limbs and a radius off both, and the trunk lost the 130 mm of loop between.
