@@ -10,7 +10,10 @@ use crate::raw_line::RawLine;
 /// Fills each chord between consecutive points longer than `GAP` radii (the lesser of its
 /// ends') that comes nearer the wall than `CLEARANCE` radii: the cuts across it, every
 /// half radius, whose centroids lie inside them and within a radius of the chord and whose
-/// sections are about the line's size there, in order.
+/// sections are about the line's size there, in order. A chord that passes through the wall
+/// and gets none is cut the same way along the cubic that leaves and meets the line's own
+/// directions at its ends (a plane normal to a chord across a bend's inner wall meets the
+/// wall nearly face on; one normal to the bend's course cuts the lumen).
 ///
 /// Dropped cuts leave chords, and on a tight bend a chord cuts the corner near the inner
 /// wall. At a junction the branches lose their points across the fork, and a bowel that forks
@@ -66,18 +69,47 @@ fn chord_cuts(mesh: &Mesh, topology: &Topology, line: &RawLine, i: usize) -> Opt
     if !(r.is_finite() && length > GAP * r) {
         return None;
     }
-    let normal = (b - a) / length;
-    let pos = |v: VertexId| DVec3::from(mesh.position(v).map(f64::from));
     let seeds = line.walls[i].iter().chain(&line.walls[i + 1]).copied();
     let (start, clearance) = nearest_vertex(mesh, topology, (a + b) / 2.0, seeds)?;
-    if clearance >= CLEARANCE * r && !nears_wall(mesh, topology, a, b, r, start) {
+    let near = clearance < CLEARANCE * r || nears_wall(mesh, topology, a, b, r, start);
+    let crosses = || crosses_wall(mesh, topology, a, b, r, start);
+    let steps = ((length / (0.5 * r)).floor() as usize).min(MAX_CUTS);
+    if near {
+        let normal = (b - a) / length;
+        let found = cuts_along(mesh, topology, |u| (a + (b - a) * u, normal), steps, r, start);
+        if !found.is_empty() {
+            return Some(found);
+        }
+    }
+    // A chord through the wall cuts a bend's corner, where planes normal to it meet the
+    // wall nearly face on: the cuts follow the bend's own course instead.
+    if !crosses() {
         return None;
     }
-    let steps = ((length / (0.5 * r)).floor() as usize).min(MAX_CUTS);
+    let bend = Hermite::new(line, i, r);
+    let chord = (b - a) / length;
+    let along = |u| (bend.at(u), bend.direction(u).try_normalize().unwrap_or(chord));
+    let found = cuts_along(mesh, topology, along, steps, r, start);
+    (!found.is_empty()).then_some(found)
+}
+
+/// The plausible cuts across a curve from one end of a chord to the other (`curve`: its
+/// point and unit direction at each parameter from 0 to 1), at `steps - 1` parameters evenly
+/// spaced: centroids inside their sections, within `r` of the curve, sections about `r` in
+/// size.
+fn cuts_along(
+    mesh: &Mesh,
+    topology: &Topology,
+    curve: impl Fn(f64) -> (DVec3, DVec3),
+    steps: usize,
+    r: f64,
+    start: VertexId,
+) -> Vec<Fill> {
+    let pos = |v: VertexId| DVec3::from(mesh.position(v).map(f64::from));
     let mut seed = start;
     let mut found = Vec::new();
     for k in 1..steps {
-        let p = a + (b - a) * (k as f64 / steps as f64);
+        let (p, normal) = curve(k as f64 / steps as f64);
         seed = nearest_vertex(mesh, topology, p, [seed]).map_or(seed, |(v, _)| v);
         let plane = Plane { origin: p, normal };
         let mut edges = Vec::new();
@@ -99,7 +131,101 @@ fn chord_cuts(mesh: &Mesh, topology: &Topology, line: &RawLine, i: usize) -> Opt
             found.push(Fill { centroid, radius, area, wall: wall.unwrap_or(seed) });
         }
     }
-    (!found.is_empty()).then_some(found)
+    found
+}
+
+/// The cubic from point `i` of a line to the next that leaves and arrives along the line's
+/// directions there (each from the point a radius beyond the chord, or along the chord at an
+/// end of the line), its speed set so that it follows a circular arc between them closely.
+struct Hermite {
+    a: DVec3,
+    b: DVec3,
+    ta: DVec3,
+    tb: DVec3,
+}
+
+impl Hermite {
+    fn new(line: &RawLine, i: usize, r: f64) -> Self {
+        let (a, b) = (line.points[i], line.points[i + 1]);
+        let chord = (b - a).normalize_or_zero();
+        let behind = (0..i).rev().map(|k| line.points[k]).find(|p| p.distance(a) >= r);
+        let ahead = (i + 2..line.points.len()).map(|k| line.points[k]).find(|p| p.distance(b) >= r);
+        let ta = behind.map_or(chord, |p| (a - p).normalize_or_zero());
+        let tb = ahead.map_or(chord, |p| (p - b).normalize_or_zero());
+        // An arc turning by θ between the ends has a Hermite speed of chord / cos²(θ / 4).
+        let quarter = ta.dot(tb).clamp(-1.0, 1.0).acos() / 4.0;
+        let speed = a.distance(b) / quarter.cos().powi(2);
+        Self { a, b, ta: ta * speed, tb: tb * speed }
+    }
+
+    fn at(&self, u: f64) -> DVec3 {
+        let (u2, u3) = (u * u, u * u * u);
+        self.a * (2.0 * u3 - 3.0 * u2 + 1.0)
+            + self.ta * (u3 - 2.0 * u2 + u)
+            + self.b * (3.0 * u2 - 2.0 * u3)
+            + self.tb * (u3 - u2)
+    }
+
+    fn direction(&self, u: f64) -> DVec3 {
+        let u2 = u * u;
+        (self.b - self.a) * (6.0 * (u - u2))
+            + self.ta * (3.0 * u2 - 4.0 * u + 1.0)
+            + self.tb * (3.0 * u2 - 2.0 * u)
+    }
+}
+
+/// Whether the chord from `a` to `b` passes through a face of the surface: the faces round
+/// the vertices within a quarter radius more than the chord's half-length of its middle that
+/// the surface joins to `start` there (the nearest wall's). Exact where [`nears_wall`]'s
+/// clearances are not: on a coarse mesh a chord through a bend's inner wall can keep the
+/// nearest vertices half a radius away.
+fn crosses_wall(
+    mesh: &Mesh,
+    topology: &Topology,
+    a: DVec3,
+    b: DVec3,
+    r: f64,
+    start: VertexId,
+) -> bool {
+    let pos = |v: VertexId| DVec3::from(mesh.position(v).map(f64::from));
+    let middle = (a + b) / 2.0;
+    let reach = a.distance(b) / 2.0 + 0.25 * r;
+    let mut seen = std::collections::HashSet::from([start]);
+    let mut queue = std::collections::VecDeque::from([start]);
+    while let Some(v) = queue.pop_front() {
+        for h in topology.half_edges_from(v) {
+            let [p, q, s] = mesh.triangles[h.face().idx()].map(|w| pos(VertexId(w)));
+            if segment_meets_triangle(a, b, [p, q, s]) {
+                return true;
+            }
+        }
+        if seen.len() >= MAX_BALL {
+            break;
+        }
+        topology.for_each_neighbour(v, |w| {
+            if pos(w).distance(middle) <= reach && seen.insert(w) {
+                queue.push_back(w);
+            }
+        });
+    }
+    false
+}
+
+/// Whether the segment from `a` to `b` meets the triangle (Möller and Trumbore's test).
+fn segment_meets_triangle(a: DVec3, b: DVec3, [p, q, s]: [DVec3; 3]) -> bool {
+    let d = b - a;
+    let (e1, e2) = (q - p, s - p);
+    let h = d.cross(e2);
+    let det = e1.dot(h);
+    if det.abs() < 1e-12 * e1.length_squared() * d.length() {
+        return false;
+    }
+    let o = a - p;
+    let u = o.dot(h) / det;
+    let k = o.cross(e1);
+    let v = d.dot(k) / det;
+    let t = e2.dot(k) / det;
+    (0.0..=1.0).contains(&u) && v >= 0.0 && u + v <= 1.0 && (0.0..=1.0).contains(&t)
 }
 
 /// Whether the chord from `a` to `b` comes nearer the wall than `CLEARANCE` radii anywhere,
@@ -141,6 +267,9 @@ const MAX_CUTS: usize = 64;
 /// cuts are half a radius apart).
 const MAX_SAMPLES: usize = 4 * MAX_CUTS;
 
+/// Most vertices [`crosses_wall`] looks round (a bound for a fine mesh's long chord).
+const MAX_BALL: usize = 1 << 15;
+
 /// Faces a filling cut may walk: a loop round a bowel is a few hundred.
 const MAX_FACES: usize = 4096;
 
@@ -158,6 +287,13 @@ mod tests {
     /// third of the way along and the first point `span` radii from it taken out: a line
     /// with one long chord, from its point 0 to its point 1.
     fn chord_line(span: f64) -> (Tube, Topology, RawLine, f64) {
+        let (tube, topology, line, r, _) = gapped_line(span, false);
+        (tube, topology, line, r)
+    }
+
+    /// [`chord_line`], with the points before the chord kept (`before`): the line and the
+    /// index of the chord's first point.
+    fn gapped_line(span: f64, before: bool) -> (Tube, Topology, RawLine, f64, usize) {
         let params = HelixParams { triangles: 20_000, seed: 2, ..HelixParams::default() };
         let tube = irregular_helix(&params).unwrap();
         let topology = Topology::build(&tube.mesh).unwrap();
@@ -171,18 +307,19 @@ mod tests {
         while raw.points[to].distance(raw.points[from]) < span * r {
             to += 1;
         }
-        fn cut<T: Clone>(v: &[T], from: usize, to: usize) -> Vec<T> {
-            [&v[from..=from], &v[to..]].concat()
+        let first = if before { 0 } else { from };
+        fn cut<T: Clone>(v: &[T], first: usize, from: usize, to: usize) -> Vec<T> {
+            [&v[first..=from], &v[to..]].concat()
         }
         let line = RawLine {
-            points: cut(&raw.points, from, to),
-            radii: cut(&raw.radii, from, to),
-            areas: cut(&raw.areas, from, to),
-            walls: cut(&raw.walls, from, to),
-            normals: cut(&raw.normals, from, to),
+            points: cut(&raw.points, first, from, to),
+            radii: cut(&raw.radii, first, from, to),
+            areas: cut(&raw.areas, first, from, to),
+            walls: cut(&raw.walls, first, from, to),
+            normals: cut(&raw.normals, first, from, to),
             crescents: Vec::new(),
         };
-        (tube, topology, line, r)
+        (tube, topology, line, r, from - first)
     }
 
     /// How far `p` is from the tube's true centerline, in radii.
@@ -233,6 +370,33 @@ mod tests {
         assert!(clearance > CLEARANCE * r, "the middle is clear: {clearance}");
         let (added, worst) = fill(&tube, &topology, &mut line);
         assert!(added >= 2, "{added} cuts added");
+        assert!(worst < 0.05, "{worst} r off the axis");
+    }
+
+    #[test]
+    fn a_chord_through_the_wall_is_found_and_cut_along_the_bend() {
+        // The helix's points gone for 9 radii of arc: the chord leaves the tube by its inner
+        // wall; for 2.5 radii it stays inside.
+        let (tube, topology, line, r, i) = gapped_line(9.0, true);
+        let mesh = &tube.mesh;
+        let (a, b) = (line.points[i], line.points[i + 1]);
+        assert!(off_axis(&tube, (a + b) / 2.0) > 1.0, "the chord leaves the tube");
+        let seeds = line.walls[i].iter().copied();
+        let (start, _) = nearest_vertex(mesh, &topology, (a + b) / 2.0, seeds).unwrap();
+        assert!(crosses_wall(mesh, &topology, a, b, r, start));
+        let (inner, inner_topology, short, _) = chord_line(2.5);
+        let (c, d) = (short.points[0], short.points[1]);
+        let seeds = short.walls[0].iter().copied();
+        let (near, _) = nearest_vertex(&inner.mesh, &inner_topology, (c + d) / 2.0, seeds).unwrap();
+        assert!(!crosses_wall(&inner.mesh, &inner_topology, c, d, r, near));
+        // Along the curve that leaves and meets the line's own directions the cuts are
+        // sections of the tube, on its axis.
+        let bend = Hermite::new(&line, i, r);
+        let along = |u| (bend.at(u), bend.direction(u).normalize());
+        let steps = (a.distance(b) / (0.5 * r)) as usize;
+        let found = cuts_along(mesh, &topology, along, steps, r, start);
+        assert!(found.len() + 3 >= steps, "{} of {} cuts", found.len(), steps - 1);
+        let worst = found.iter().map(|f| off_axis(&tube, f.centroid)).fold(0.0, f64::max);
         assert!(worst < 0.05, "{worst} r off the axis");
     }
 }
