@@ -217,7 +217,7 @@ fn segment_meets_triangle(a: DVec3, b: DVec3, [p, q, s]: [DVec3; 3]) -> bool {
     let (e1, e2) = (q - p, s - p);
     let h = d.cross(e2);
     let det = e1.dot(h);
-    if det.abs() < 1e-12 * e1.length_squared() * d.length() {
+    if det.abs() < 1e-12 * e1.length() * e2.length() * d.length() {
         return false;
     }
     let o = a - p;

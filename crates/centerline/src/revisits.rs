@@ -7,14 +7,17 @@ use crate::raw_line::RawLine;
 
 /// Drops each inner point that the line reaches and leaves by legs longer than its radius
 /// and that lies within `NEAR` radii of a part of the line at least `APART` radii away along
-/// it, the longest-legged first, until none is left.
+/// it, the longest-legged first, until none is left (or `MAX_DROPS` are gone; and none on a
+/// line with more than `MAX_CANDIDATES` such legs, a ragged line this does not mend, so the
+/// work stays linear in its points).
 ///
 /// A cut near a wide section's end may be plausible for its ring and yet lie in lumen the
 /// line comes to later (within the 1.5 ring radii allowed there, where a caecum's ring spans
 /// 32 mm): the line then runs out to it and back, and that stretch twice. A real bend's
 /// limbs, however tight, keep two walls between their centres, more than a radius.
 pub(crate) fn drop_revisits(line: &mut RawLine) {
-    while let Some(i) = worst_revisit(&line.points, &line.radii) {
+    for _ in 0..MAX_DROPS {
+        let Some(i) = worst_revisit(&line.points, &line.radii) else { break };
         line.remove(i);
     }
 }
@@ -30,20 +33,20 @@ fn worst_revisit(points: &[DVec3], radii: &[f64]) -> Option<usize> {
         let t = segment_fraction(p, points[m], points[m + 1]);
         points[m].lerp(points[m + 1], t).distance(p)
     };
-    (1..n.saturating_sub(1))
-        .filter_map(|i| {
+    let legs = |i: usize| (points[i].distance(points[i - 1]), points[i].distance(points[i + 1]));
+    let long: Vec<usize> = (1..n.saturating_sub(1))
+        .filter(|&i| legs(i).0 > radii[i] && legs(i).1 > radii[i])
+        .collect();
+    if long.len() > MAX_CANDIDATES {
+        return None;
+    }
+    long.into_iter()
+        .filter(|&i| {
             let (p, r) = (points[i], radii[i]);
-            let legs = (p.distance(points[i - 1]), p.distance(points[i + 1]));
-            if !(legs.0 > r && legs.1 > r) {
-                return None;
-            }
             let far = |m: usize| (s[m] - s[i]).abs().min((s[m + 1] - s[i]).abs()) >= APART * r;
-            (0..n - 1)
-                .any(|m| far(m) && segment_distance(p, m) < NEAR * r)
-                .then_some((i, legs.0 + legs.1))
+            (0..n - 1).any(|m| far(m) && segment_distance(p, m) < NEAR * r)
         })
-        .max_by(|a, b| a.1.total_cmp(&b.1))
-        .map(|(i, _)| i)
+        .max_by(|&a, &b| (legs(a).0 + legs(a).1).total_cmp(&(legs(b).0 + legs(b).1)))
 }
 
 /// How near, in its radii, a point may come to another part of the line,
@@ -51,6 +54,12 @@ const NEAR: f64 = 1.0;
 
 /// that part counting as another from this many radii along the line.
 const APART: f64 = 4.0;
+
+/// Most points dropped from one line (a few a line on the real intestines in `../shared`).
+const MAX_DROPS: usize = 16;
+
+/// Most points with both legs longer than their radius a line may have for any to go.
+const MAX_CANDIDATES: usize = 64;
 
 #[cfg(test)]
 mod tests {
