@@ -69,9 +69,14 @@ pub(crate) fn front_tree(
     outlets: &[&[VertexId]],
     blocked: &[bool],
 ) -> FrontTree {
-    let held: usize = outlets.iter().map(|o| o.len()).sum();
-    let levels = if held > 0 { sections.len() - 1 } else { sections.len() };
     let csr = sections.as_csr();
+    // The front is the positions the pass took from its queue; a last section beyond them
+    // is the outlets held back. (Outlet vertices that are the inlet's too stay the inlet's,
+    // so outlets given need not mean one was held.)
+    let levels = match csr.offsets().last() {
+        Some(&end) if end as usize > joins.dsu.len() => sections.len() - 1,
+        _ => sections.len(),
+    };
     let front = Front {
         offsets: &csr.offsets()[..=levels],
         queue: &csr.values()[..csr.offsets()[levels] as usize],
