@@ -25,6 +25,8 @@ cases=(
   "ICVc-AO $g/large-intestine-ICVc-AO.vtk $g/large_intestine_path.jsn 1548 1608"
   "ICVi-I $g/small-intestine-ICVi-I.vtk $g/small_intestine_path.jsn 3 202"
   "00020-ileum $real/gca00020_small_intestine_ileum.ply $real/reference_centerlines/gca00020_small_intestine_path.jsn"
+  # the whole large intestine's midline, clipped to its points nearest the segment's openings
+  "00020-DSJ-SF- $real/gca00020_colon_descending_DSJ-SF-.ply $real/reference_centerlines/gca00020_large_intestine_path.jsn 1366 2361"
   "00090-large $real/gca00090_large_intestine_20k.ply $real/reference_centerlines/gca00090_large_intestine_path.jsn"
   "00090-small $real/gca00090_small_intestine_20k.ply $real/reference_centerlines/gca00090_small_intestine_path.jsn"
 )
