@@ -74,9 +74,9 @@ fn chord_cuts(mesh: &Mesh, topology: &Topology, line: &RawLine, i: usize) -> Opt
     let near = clearance < CLEARANCE * r || nears_wall(mesh, topology, a, b, r, start);
     let crosses = || crosses_wall(mesh, topology, a, b, r, start);
     let steps = ((length / (0.5 * r)).floor() as usize).min(MAX_CUTS);
+    let chord = (b - a) / length;
     if near {
-        let normal = (b - a) / length;
-        let found = cuts_along(mesh, topology, |u| (a + (b - a) * u, normal), steps, r, start);
+        let found = cuts_along(mesh, topology, |u| (a + (b - a) * u, chord), steps, r, start);
         if !found.is_empty() {
             return Some(found);
         }
@@ -87,7 +87,6 @@ fn chord_cuts(mesh: &Mesh, topology: &Topology, line: &RawLine, i: usize) -> Opt
         return None;
     }
     let bend = Hermite::new(line, i, r);
-    let chord = (b - a) / length;
     let along = |u| (bend.at(u), bend.direction(u).try_normalize().unwrap_or(chord));
     let found = cuts_along(mesh, topology, along, steps, r, start);
     (!found.is_empty()).then_some(found)

@@ -229,14 +229,7 @@ mod tests {
 
     /// A straight line along x, radius 5, every 2.
     fn line(n: usize) -> RawLine {
-        RawLine {
-            points: (0..n).map(|i| DVec3::new(2.0 * i as f64, 0.0, 0.0)).collect(),
-            radii: vec![5.0; n],
-            areas: vec![0.0; n],
-            walls: vec![Vec::new(); n],
-            normals: vec![DVec3::ZERO; n],
-            crescents: Vec::new(),
-        }
+        RawLine::through((0..n).map(|i| DVec3::new(2.0 * i as f64, 0.0, 0.0)).collect(), 5.0)
     }
 
     #[test]
@@ -260,9 +253,10 @@ mod tests {
         let parent = line(51);
         let child = |lift: f64| {
             let d = DVec3::new(40f64.to_radians().cos(), 40f64.to_radians().sin(), 0.0);
-            let mut c = line(30);
-            c.points = (0..30).map(|i| DVec3::new(100.0, 0.0, lift) + d * (2 * i) as f64).collect();
-            c
+            RawLine::through(
+                (0..30).map(|i| DVec3::new(100.0, 0.0, lift) + d * (2 * i) as f64).collect(),
+                5.0,
+            )
         };
         // In the parent's plane the axes meet at the child's start.
         let j = junction_point(&parent, &[&child(0.0)]).expect("the axes meet");

@@ -312,7 +312,7 @@ pub(crate) fn radii_about(points: &[DVec3], centroid: DVec3) -> (f64, f64) {
     (nearest_sq.sqrt(), length_moment / perimeter)
 }
 
-fn segment_distance_sq(p: DVec3, a: DVec3, b: DVec3) -> f64 {
+pub(crate) fn segment_distance_sq(p: DVec3, a: DVec3, b: DVec3) -> f64 {
     p.distance_squared(a.lerp(b, segment_fraction(p, a, b)))
 }
 

@@ -30,6 +30,21 @@ impl RawLine {
         self.normals.insert(i, DVec3::ZERO);
     }
 
+    /// A line through `points`, each of radius `radius`, with no sections, walls or cut
+    /// normals: for tests of what is done with the points.
+    #[cfg(test)]
+    pub fn through(points: Vec<DVec3>, radius: f64) -> Self {
+        let n = points.len();
+        RawLine {
+            points,
+            radii: vec![radius; n],
+            areas: vec![0.0; n],
+            walls: vec![Vec::new(); n],
+            normals: vec![DVec3::ZERO; n],
+            crescents: Vec::new(),
+        }
+    }
+
     /// Takes point `i` off the line.
     pub fn remove(&mut self, i: usize) {
         self.points.remove(i);

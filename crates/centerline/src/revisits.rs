@@ -2,7 +2,7 @@
 
 use glam::DVec3;
 
-use crate::plane_cut::segment_fraction;
+use crate::plane_cut::segment_distance_sq;
 use crate::raw_line::RawLine;
 
 /// Drops each inner point that the line reaches and leaves by legs longer than its radius
@@ -29,24 +29,26 @@ fn worst_revisit(points: &[DVec3], radii: &[f64]) -> Option<usize> {
     for k in 1..n {
         s[k] = s[k - 1] + points[k].distance(points[k - 1]);
     }
-    let segment_distance = |p: DVec3, m: usize| {
-        let t = segment_fraction(p, points[m], points[m + 1]);
-        points[m].lerp(points[m + 1], t).distance(p)
-    };
-    let legs = |i: usize| (points[i].distance(points[i - 1]), points[i].distance(points[i + 1]));
-    let long: Vec<usize> = (1..n.saturating_sub(1))
-        .filter(|&i| legs(i).0 > radii[i] && legs(i).1 > radii[i])
+    // Each point whose legs are both longer than its radius, with their sum.
+    let long: Vec<(usize, f64)> = (1..n.saturating_sub(1))
+        .filter_map(|i| {
+            let legs = (points[i].distance(points[i - 1]), points[i].distance(points[i + 1]));
+            (legs.0 > radii[i] && legs.1 > radii[i]).then_some((i, legs.0 + legs.1))
+        })
         .collect();
     if long.len() > MAX_CANDIDATES {
         return None;
     }
     long.into_iter()
-        .filter(|&i| {
+        .filter(|&(i, _)| {
             let (p, r) = (points[i], radii[i]);
             let far = |m: usize| (s[m] - s[i]).abs().min((s[m + 1] - s[i]).abs()) >= APART * r;
-            (0..n - 1).any(|m| far(m) && segment_distance(p, m) < NEAR * r)
+            (0..n - 1).any(|m| {
+                far(m) && segment_distance_sq(p, points[m], points[m + 1]) < (NEAR * r).powi(2)
+            })
         })
-        .max_by(|&a, &b| (legs(a).0 + legs(a).1).total_cmp(&(legs(b).0 + legs(b).1)))
+        .max_by(|a, b| a.1.total_cmp(&b.1))
+        .map(|(i, _)| i)
 }
 
 /// How near, in its radii, a point may come to another part of the line,
@@ -76,15 +78,7 @@ mod tests {
         points.extend((48..=80).map(|i| DVec3::new(0.5 * i as f64, 0.0, 0.0)));
         points.push(DVec3::new(42.5, 2.5, 0.0));
         points.extend((0..=80).rev().map(|i| DVec3::new(0.5 * i as f64, 5.0, 0.0)));
-        let n = points.len();
-        RawLine {
-            points,
-            radii: vec![2.0; n],
-            areas: vec![0.0; n],
-            walls: vec![Vec::new(); n],
-            normals: vec![DVec3::ZERO; n],
-            crescents: Vec::new(),
-        }
+        RawLine::through(points, 2.0)
     }
 
     #[test]

@@ -350,18 +350,21 @@ fn the_caecums_trunk_runs_from_its_inlet_to_the_appendix_orifice() {
     }
 }
 
+/// GCA 00090's `organ` intestine (`large` or `small`, 20k triangles) and its authors'
+/// midline; `None` (the test skipped) without `../shared`.
+fn gca00090(organ: &str) -> Option<(lumen_mesh::Mesh, Vec<DVec3>)> {
+    let surface = real(&format!("gca00090_{organ}_intestine_20k.ply"))?;
+    let midline = midline(&format!("gca00090_{organ}_intestine_path.jsn"))?;
+    Some((lumen_io::read_mesh(&surface).unwrap(), midline))
+}
+
 /// A closed surface's direction is the far end the search happens to find first, so the
 /// trunk must come out as well from either end. From the anus, GCA 00090's large
 /// intestine's trunk once lost its whole ascending colon: its sections (25-30 mm) are wider
 /// than the line's median, and the fork in the caecum trimmed every such point back.
 #[test]
 fn the_large_intestines_trunk_covers_its_midline_from_either_end() {
-    let (Some(surface), Some(midline)) =
-        (real("gca00090_large_intestine_20k.ply"), midline("gca00090_large_intestine_path.jsn"))
-    else {
-        return;
-    };
-    let mesh = lumen_io::read_mesh(&surface).unwrap();
+    let Some((mesh, midline)) = gca00090("large") else { return };
     for reverse in [false, true] {
         let line = trunk_line(&mesh, reverse);
         let covered = midline_coverage(&mesh, &midline, &line);
@@ -443,12 +446,7 @@ fn the_sigmoids_trunk_covers_its_midline_as_given_and_subdivided() {
 /// revisits the line elsewhere is dropped.
 #[test]
 fn the_large_intestines_trunk_runs_its_caecum_once_subdivided() {
-    let (Some(surface), Some(midline)) =
-        (real("gca00090_large_intestine_20k.ply"), midline("gca00090_large_intestine_path.jsn"))
-    else {
-        return;
-    };
-    let mesh = lumen_io::read_mesh(&surface).unwrap();
+    let Some((mesh, midline)) = gca00090("large") else { return };
     let line = trunk_line(&subdivided(&mesh), false);
     let ratio = polyline_length(&line) / polyline_length(&midline);
     let covered = midline_coverage(&mesh, &midline, &line);
@@ -463,12 +461,7 @@ fn the_large_intestines_trunk_runs_its_caecum_once_subdivided() {
 /// Such axes do not meet, and the junction is the front's own.
 #[test]
 fn the_small_intestines_trunk_covers_its_midline_as_given_and_subdivided_twice() {
-    let (Some(surface), Some(midline)) =
-        (real("gca00090_small_intestine_20k.ply"), midline("gca00090_small_intestine_path.jsn"))
-    else {
-        return;
-    };
-    let mesh = lumen_io::read_mesh(&surface).unwrap();
+    let Some((mesh, midline)) = gca00090("small") else { return };
     let finer = subdivided(&subdivided(&mesh));
     let covered = [&mesh, &finer].map(|m| midline_coverage(&mesh, &midline, &trunk_line(m, false)));
     // Measured: 0.909 and 0.913 (0.909 and 0.883 before; by the shared scorer, which gives a
