@@ -50,11 +50,11 @@ pub(crate) fn fill_chords(mesh: &Mesh, topology: &Topology, line: &mut RawLine) 
 }
 
 /// A cut filling a chord.
-struct Fill {
-    centroid: DVec3,
-    radius: f64,
-    area: f64,
-    wall: VertexId,
+pub(crate) struct Fill {
+    pub centroid: DVec3,
+    pub radius: f64,
+    pub area: f64,
+    pub wall: VertexId,
 }
 
 /// The cuts filling the chord from point `i` to the next, in order; `None` if it needs none or
@@ -104,33 +104,43 @@ fn cuts_along(
     r: f64,
     start: VertexId,
 ) -> Vec<Fill> {
-    let pos = |v: VertexId| DVec3::from(mesh.position(v).map(f64::from));
     let mut seed = start;
     let mut found = Vec::new();
     for k in 1..steps {
         let (p, normal) = curve(k as f64 / steps as f64);
         seed = nearest_vertex(mesh, topology, p, [seed]).map_or(seed, |(v, _)| v);
-        let plane = Plane { origin: p, normal };
-        let mut edges = Vec::new();
-        let Some(polygon) =
-            cut_polygon_edges(mesh, topology, &plane, seed, MAX_FACES, Some(&mut edges))
-        else {
-            continue;
-        };
-        let Some((centroid, area, _)) = polygon_centroid(&polygon, normal) else { continue };
-        let equivalent = (area / std::f64::consts::PI).sqrt();
-        let plausible = centroid.distance(p) < r
-            && (0.3 * r..1.25 * r).contains(&equivalent)
-            && polygon_contains(&polygon, normal, centroid);
-        if plausible {
-            let wall = edges.iter().flatten().copied().map(VertexId).min_by(|&x, &y| {
-                pos(x).distance_squared(centroid).total_cmp(&pos(y).distance_squared(centroid))
-            });
-            let (_, radius) = radii_about(&polygon, centroid);
-            found.push(Fill { centroid, radius, area, wall: wall.unwrap_or(seed) });
-        }
+        found.extend(cut_at(mesh, topology, p, normal, r, seed));
     }
     found
+}
+
+/// The cut through `p` normal to `normal`, walked from `seed`, if it is plausible: its
+/// centroid inside it and within `r` of `p`, its section about `r` in size.
+pub(crate) fn cut_at(
+    mesh: &Mesh,
+    topology: &Topology,
+    p: DVec3,
+    normal: DVec3,
+    r: f64,
+    seed: VertexId,
+) -> Option<Fill> {
+    let pos = |v: VertexId| DVec3::from(mesh.position(v).map(f64::from));
+    let plane = Plane { origin: p, normal };
+    let mut edges = Vec::new();
+    let polygon = cut_polygon_edges(mesh, topology, &plane, seed, MAX_FACES, Some(&mut edges))?;
+    let (centroid, area, _) = polygon_centroid(&polygon, normal)?;
+    let equivalent = (area / std::f64::consts::PI).sqrt();
+    let plausible = centroid.distance(p) < r
+        && (0.3 * r..1.25 * r).contains(&equivalent)
+        && polygon_contains(&polygon, normal, centroid);
+    if !plausible {
+        return None;
+    }
+    let wall = edges.iter().flatten().copied().map(VertexId).min_by(|&x, &y| {
+        pos(x).distance_squared(centroid).total_cmp(&pos(y).distance_squared(centroid))
+    });
+    let (_, radius) = radii_about(&polygon, centroid);
+    Some(Fill { centroid, radius, area, wall: wall.unwrap_or(seed) })
 }
 
 /// The cubic from point `i` of a line to the next that leaves and arrives along the line's
@@ -178,7 +188,7 @@ impl Hermite {
 /// the surface joins to `start` there (the nearest wall's). Exact where [`nears_wall`]'s
 /// clearances are not: on a coarse mesh a chord through a bend's inner wall can keep the
 /// nearest vertices half a radius away.
-fn crosses_wall(
+pub(crate) fn crosses_wall(
     mesh: &Mesh,
     topology: &Topology,
     a: DVec3,
@@ -211,7 +221,7 @@ fn crosses_wall(
 }
 
 /// Whether the segment from `a` to `b` meets the triangle (Möller and Trumbore's test).
-fn segment_meets_triangle(a: DVec3, b: DVec3, [p, q, s]: [DVec3; 3]) -> bool {
+pub(crate) fn segment_meets_triangle(a: DVec3, b: DVec3, [p, q, s]: [DVec3; 3]) -> bool {
     let d = b - a;
     let (e1, e2) = (q - p, s - p);
     let h = d.cross(e2);
@@ -273,7 +283,7 @@ const MAX_BALL: usize = 1 << 15;
 const MAX_FACES: usize = 4096;
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use lumen_mesh::Topology;
     use lumen_synth::{centerline_error, irregular_helix, HelixParams, Tube};
 
@@ -292,7 +302,7 @@ mod tests {
 
     /// [`chord_line`], with the points before the chord kept (`before`): the line and the
     /// index of the chord's first point.
-    fn gapped_line(span: f64, before: bool) -> (Tube, Topology, RawLine, f64, usize) {
+    pub(crate) fn gapped_line(span: f64, before: bool) -> (Tube, Topology, RawLine, f64, usize) {
         let params = HelixParams { triangles: 20_000, seed: 2, ..HelixParams::default() };
         let tube = irregular_helix(&params).unwrap();
         let topology = Topology::build(&tube.mesh).unwrap();
@@ -322,7 +332,7 @@ mod tests {
     }
 
     /// How far `p` is from the tube's true centerline, in radii.
-    fn off_axis(tube: &Tube, p: DVec3) -> f64 {
+    pub(crate) fn off_axis(tube: &Tube, p: DVec3) -> f64 {
         centerline_error(&[p.to_array()], &tube.truth, 0.0).all.max
     }
 

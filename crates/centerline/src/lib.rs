@@ -77,6 +77,7 @@ mod pieces;
 mod planar;
 mod plane_cut;
 mod raw_line;
+mod reroute;
 mod revisits;
 mod sections;
 mod smooth;

@@ -7,12 +7,13 @@ use rayon::prelude::*;
 use crate::centerline::{Centerline, Method};
 use crate::chords::fill_chords;
 use crate::clustering::EndSections;
-use crate::inscribed::{nearest_vertex, wall_distance};
+use crate::inscribed::nearest_vertex;
 use crate::plane_cut::{
     cut_polygon_edges, lobe_centre, polygon_centroid, polygon_contains, polygon_pole,
     polygon_section, radii_about, Plane,
 };
 use crate::raw_line::RawLine;
+use crate::reroute::{reroute, Line};
 use crate::revisits::drop_revisits;
 use crate::sections::Sections;
 use crate::smooth::{smooth, smooth_tilted};
@@ -347,7 +348,8 @@ impl Surface<'_> {
     }
 }
 
-/// The refined points smoothed, kept in the bounding box, with their inscribed radii.
+/// The refined points smoothed, kept in the bounding box, any segment that still passes
+/// through the wall rerouted through the lumen, with their inscribed radii.
 pub(crate) fn finish(mesh: &Mesh, topology: &Topology, mut raw: RawLine) -> Centerline {
     fill_chords(mesh, topology, &mut raw);
     for &(centroid, pole) in &raw.crescents {
@@ -391,12 +393,26 @@ pub(crate) fn finish(mesh: &Mesh, topology: &Topology, mut raw: RawLine) -> Cent
     let (lo, hi) = mesh.bounding_box().map_or((DVec3::ZERO, DVec3::ZERO), |(lo, hi)| {
         (DVec3::from(lo.map(f64::from)), DVec3::from(hi.map(f64::from)))
     });
-    let out_points: Vec<DVec3> = out_points.iter().map(|p| p.clamp(lo, hi)).collect();
-    let inscribed = out_points
-        .par_iter()
-        .zip(&raw.walls)
-        .map(|(&p, w)| wall_distance(mesh, topology, p, w.iter().copied()))
-        .collect();
+    let mut out_points: Vec<DVec3> = out_points.iter().map(|p| p.clamp(lo, hi)).collect();
+    let nearest = |points: &[DVec3], walls: &[Vec<VertexId>]| -> Vec<_> {
+        points
+            .par_iter()
+            .zip(walls)
+            .map(|(&p, w)| nearest_vertex(mesh, topology, p, w.iter().copied()))
+            .collect()
+    };
+    let mut near = nearest(&out_points, &raw.walls);
+    // Last, so that nothing after it can take a segment through the wall again.
+    let line = Line {
+        points: &mut out_points,
+        radii: &mut raw.radii,
+        areas: &mut raw.areas,
+        walls: &mut raw.walls,
+    };
+    if reroute(mesh, topology, line, &near) {
+        near = nearest(&out_points, &raw.walls);
+    }
+    let inscribed = near.iter().map(|n| n.map_or(f64::INFINITY, |(_, d)| d)).collect();
     let points = out_points.iter().map(|p| p.to_array()).collect();
     Centerline::with_section_radii(points, inscribed, raw.radii, Method::Planar)
         .with_section_areas(raw.areas)

@@ -435,7 +435,8 @@ fn the_transverse_colons_trunk_follows_its_sections_widest_lobe_as_given_and_sub
 #[test]
 fn the_sigmoids_trunk_covers_its_midline_as_given_and_subdivided() {
     let Some((_, _, covered)) = covered_as_given_and_subdivided("A-DSJ", 0..=914) else { return };
-    // Measured: 0.979 and 0.987 (0.979 and 0.952 before).
+    // Measured: 0.992 and 0.987 (0.979 and 0.952 before the rings stood in for far cuts;
+    // 0.979 and 0.987 before segments through the wall were rerouted).
     assert!(covered.iter().all(|&c| c >= 0.97), "{covered:?} of the midline covered");
     assert!((covered[0] - covered[1]).abs() <= 0.015, "{covered:?}");
 }
@@ -464,10 +465,57 @@ fn the_small_intestines_trunk_covers_its_midline_as_given_and_subdivided_twice()
     let Some((mesh, midline)) = gca00090("small") else { return };
     let finer = subdivided(&subdivided(&mesh));
     let covered = [&mesh, &finer].map(|m| midline_coverage(&mesh, &midline, &trunk_line(m, false)));
-    // Measured: 0.909 and 0.913 (0.909 and 0.883 before; by the shared scorer, which gives a
-    // point no vertex is nearest to its neighbours' radius, 0.946 and 0.951, 0.920 before).
-    assert!(covered.iter().all(|&c| c >= 0.9), "{covered:?} of the midline covered");
+    // Measured: 0.928 and 0.931; 0.909 and 0.913 before segments through the wall were
+    // rerouted, and 0.909 and 0.883 before the junction rule (by the shared scorer, which
+    // gives a point no vertex is nearest to its neighbours' radius, 0.967 and 0.971 now).
+    assert!(covered.iter().all(|&c| c >= 0.92), "{covered:?} of the midline covered");
     assert!((covered[0] - covered[1]).abs() <= 0.01, "{covered:?}");
+}
+
+/// The first segment of `line` that meets a face of `mesh`, exactly (Möller and Trumbore),
+/// other than at its ends (a closed tube's line ends on a vertex).
+fn segment_through_a_face(mesh: &lumen_mesh::Mesh, line: &[DVec3]) -> Option<usize> {
+    let faces = triangles(mesh);
+    line.windows(2).position(|w| {
+        let d = w[1] - w[0];
+        faces.iter().any(|t| {
+            let (e1, e2) = (t[1] - t[0], t[2] - t[0]);
+            let p = d.cross(e2);
+            let det = e1.dot(p);
+            let s = w[0] - t[0];
+            let (u, q) = (s.dot(p) / det, s.cross(e1));
+            let (v, at) = (d.dot(q) / det, e2.dot(q) / det);
+            det.abs() > 1e-12
+                && u >= 0.0
+                && v >= 0.0
+                && u + v <= 1.0
+                && (1e-9..1.0 - 1e-9).contains(&at)
+        })
+    })
+}
+
+/// Trunks whose segments cut through the wall where the cuts had failed: across a bend's
+/// inner wall (the 00090 small intestine, 4 segments of 10-24 mm), out to a point in a fused
+/// chamber of the sigmoid (A-DSJ, 31 mm), into the ileum's next loop (one). Each such segment
+/// is rerouted through the lumen now, and none meets a face.
+#[test]
+fn the_trunks_segments_stay_inside_where_they_had_cut_through_the_wall() {
+    let Some((sigmoid, sigmoid_midline)) = large_intestine_segment("A-DSJ", 0..=914) else {
+        return;
+    };
+    let Some((small, _)) = gca00090("small") else { return };
+    let Some(ileum) = real("gca00020_small_intestine_ileum.ply") else { return };
+    let ileum = lumen_io::read_mesh(&ileum).unwrap();
+    for (name, mesh) in [("A-DSJ", &sigmoid), ("00090 small", &small), ("00020 ileum", &ileum)] {
+        let line = trunk_line(mesh, false);
+        assert_eq!(segment_through_a_face(mesh, &line), None, "{name}: a segment leaves");
+    }
+    // The sigmoid's line no longer runs out to its chamber and back.
+    let line = trunk_line(&sigmoid, false);
+    let ratio = polyline_length(&line) / polyline_length(&sigmoid_midline);
+    let covered = midline_coverage(&sigmoid, &sigmoid_midline, &line);
+    // Measured: 1.043 and 0.993 (1.063 and 0.980 before).
+    assert!(ratio < 1.05 && covered >= 0.99, "length {ratio}, {covered} of the midline covered");
 }
 
 /// The 00020 ileum with its vertices and faces renumbered (a fixed shuffle): the same trunk.
