@@ -199,12 +199,18 @@ pub(crate) fn crosses_wall(
     let pos = |v: VertexId| DVec3::from(mesh.position(v).map(f64::from));
     let middle = (a + b) / 2.0;
     let reach = a.distance(b) / 2.0 + 0.25 * r;
-    let mut seen = std::collections::HashSet::from([start]);
+    let in_ball = |w: u32| pos(VertexId(w)).distance_squared(middle) <= reach * reach;
+    let mut seen = ahash::AHashSet::from_iter([start]);
     let mut queue = std::collections::VecDeque::from([start]);
     while let Some(v) = queue.pop_front() {
         for h in topology.half_edges_from(v) {
-            let [p, q, s] = mesh.triangles[h.face().idx()].map(|w| pos(VertexId(w)));
-            if segment_meets_triangle(a, b, [p, q, s]) {
+            let corners = mesh.triangles[h.face().idx()];
+            // Each face once, from the least of its corners that the search visits.
+            let visited = |w: u32| w == v.0 || in_ball(w);
+            if corners.into_iter().filter(|&w| visited(w)).min() != Some(v.0) {
+                continue;
+            }
+            if segment_meets_triangle(a, b, corners.map(|w| pos(VertexId(w)))) {
                 return true;
             }
         }
@@ -212,7 +218,7 @@ pub(crate) fn crosses_wall(
             break;
         }
         topology.for_each_neighbour(v, |w| {
-            if pos(w).distance(middle) <= reach && seen.insert(w) {
+            if in_ball(w.0) && seen.insert(w) {
                 queue.push_back(w);
             }
         });
@@ -276,8 +282,11 @@ const MAX_CUTS: usize = 64;
 /// cuts are half a radius apart).
 const MAX_SAMPLES: usize = 4 * MAX_CUTS;
 
-/// Most vertices [`crosses_wall`] looks round (a bound for a fine mesh's long chord).
-const MAX_BALL: usize = 1 << 15;
+/// Most vertices [`crosses_wall`] looks round, nearest the wall it starts from first: a
+/// chord's crossing was found within 3,800 on every real surface in `../shared`, subdivided
+/// up to 64 times, where a clear chord's ball holds up to 13,000 there and 30,000 and more
+/// by a junction of a million-triangle Y, which it costs a tenth of its time at 32,768.
+const MAX_BALL: usize = 1 << 13;
 
 /// Faces a filling cut may walk: a loop round a bowel is a few hundred.
 const MAX_FACES: usize = 4096;
