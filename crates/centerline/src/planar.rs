@@ -410,6 +410,8 @@ pub(crate) fn finish(mesh: &Mesh, topology: &Topology, mut raw: RawLine) -> Cent
         walls: &mut raw.walls,
     };
     if reroute(mesh, topology, line, &near) {
+        // A path through a surface that does not close it (a soup) can leave the box too.
+        out_points.iter_mut().for_each(|p| *p = p.clamp(lo, hi));
         near = nearest(&out_points, &raw.walls);
     }
     let inscribed = near.iter().map(|n| n.map_or(f64::INFINITY, |(_, d)| d)).collect();

@@ -223,13 +223,14 @@ struct Grid<'a> {
 }
 
 impl<'a> Grid<'a> {
-    /// Cells a quarter of `clear` across (the ends' distance from the wall), coarser where
-    /// that would make more than `MAX_CELLS`; `None` for a degenerate box or too many
-    /// listings.
+    /// Cells an eighth of `clear` across (the ends' distance from the wall), coarser where
+    /// that would make more than `CELLS_PER_FACE` cells a face in the box (a grid the
+    /// surface can justify) or `MAX_CELLS`; `None` for a degenerate box or too many listings.
     fn new(lo: DVec3, hi: DVec3, clear: f64, faces: &'a [[DVec3; 3]]) -> Option<Self> {
         let extent = hi - lo;
         let volume = extent.x * extent.y * extent.z;
-        let h = (clear / 8.0).max((volume / MAX_CELLS as f64).cbrt());
+        let cells = (CELLS_PER_FACE * faces.len()).clamp(MIN_CELLS, MAX_CELLS);
+        let h = (clear / 8.0).max((volume / cells as f64).cbrt());
         if !(h.is_finite() && h > 0.0) {
             return None;
         }
@@ -453,9 +454,12 @@ const REJOIN: usize = 16;
 
 /// Most segments rerouted on one line (their boxes' faces are gathered in one pass over the
 /// mesh's).
-const MAX_REROUTES: usize = 64;
+const MAX_REROUTES: usize = 16;
 
-/// Cells of one reroute's grid (coarser cells beyond).
+/// Cells of one reroute's grid per face in its box, at least `MIN_CELLS` and at most
+/// `MAX_CELLS` (coarser cells beyond): a soup of a hundred faces gets no grid of a million.
+const CELLS_PER_FACE: usize = 256;
+const MIN_CELLS: usize = 1 << 12;
 const MAX_CELLS: usize = 1 << 19;
 
 /// Most face listings over one grid's cells.
