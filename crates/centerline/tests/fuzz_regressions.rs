@@ -22,9 +22,10 @@ fn finding(name: &str) -> Mesh {
 
 /// What each committed finding must give, by both methods: a centerline, or a refusal as
 /// a branching surface (whose tree is then checked instead).
-const EXPECTED: [(&str, Outcome); 6] = [
+const EXPECTED: [(&str, Outcome); 7] = [
     ("bowtie_loops", Outcome::Extracts),
     ("folded_end_loop", Outcome::Branching),
+    ("many_branches_rerouted", Outcome::Branching),
     ("outlet_within_inlet", Outcome::Extracts),
     ("rerouted_out_of_the_box", Outcome::Extracts),
     ("spike_on_wall", Outcome::Extracts),
