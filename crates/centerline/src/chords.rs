@@ -284,8 +284,9 @@ const MAX_SAMPLES: usize = 4 * MAX_CUTS;
 
 /// Most vertices [`crosses_wall`] looks round, nearest the wall it starts from first: a
 /// chord's crossing was found within 3,800 on every real surface in `../shared`, subdivided
-/// up to 64 times, where a clear chord's ball holds up to 13,000 there and 30,000 and more
-/// by a junction of a million-triangle Y, which it costs a tenth of its time at 32,768.
+/// up to 64 times, where a clear chord's ball holds up to 13,000; by the junction of a
+/// million-triangle Y it holds 30,000 and more, and at 32,768 the test took a quarter of the
+/// Y's time.
 const MAX_BALL: usize = 1 << 13;
 
 /// Faces a filling cut may walk: a loop round a bowel is a few hundred.

@@ -13,6 +13,7 @@ use std::collections::BinaryHeap;
 
 use glam::DVec3;
 use lumen_mesh::{Mesh, Topology, VertexId};
+use rayon::prelude::*;
 
 use crate::chords::{crosses_wall, cut_at, segment_meets_triangle, Fill};
 use crate::inscribed::nearest_vertex;
@@ -52,16 +53,15 @@ pub(crate) fn reroute(
     }
     // Each edit replaces the points between i and j with a path's.
     let mut edits: Vec<(usize, usize, Vec<Fill>)> = Vec::new();
-    for Through { at: i, bounds: (lo, hi), faces } in &through {
+    for Through { at: i, bounds: (lo, hi), walls } in &through {
         let i = *i;
         if edits.last().is_some_and(|&(_, j, _)| i < j) {
             continue;
         }
         let (a, b) = (line.points[i], line.points[i + 1]);
         let clear = near[i].map_or(0.0, |n| n.1).min(near[i + 1].map_or(0.0, |n| n.1));
-        let Some(mut path) = Grid::new(*lo, *hi, clear, faces).and_then(|g| g.path(a, b)) else {
-            continue;
-        };
+        let Some(grid) = Grid::new(*lo, *hi, clear, walls) else { continue };
+        let Some(mut path) = grid.path(a, b) else { continue };
         // A path that passes the line's next points on its way (the segment's far end lies
         // in a pocket or a fused limb beside the lumen ahead) rejoins the line at the last
         // it passes, and the points before it go.
@@ -75,9 +75,7 @@ pub(crate) fn reroute(
                 .map(|(m, p)| (m, p.distance(q)))
                 .min_by(|x, y| x.1.total_cmp(&y.1))
                 .expect("a path has its ends");
-            if d <= 0.5 * line.radii[k]
-                && !faces.iter().any(|&t| segment_meets_triangle(path[at], q, t))
-            {
+            if d <= 0.5 * line.radii[k] && grid.segment_clear(path[at], q) {
                 path.truncate(at + 1);
                 path.push(q);
                 j = k;
@@ -85,8 +83,8 @@ pub(crate) fn reroute(
             }
         }
         let spacing = 0.5 * line.radii[i].min(line.radii[j]);
-        let kept = thinned(&path, faces, spacing);
-        edits.push((i, j, centred(mesh, topology, &line, (i, j), &kept, faces)));
+        let kept = thinned(&path, &grid, spacing);
+        edits.push((i, j, centred(mesh, topology, &line, (i, j), &kept, &grid)));
     }
     let changed = !(edits.is_empty() && stray.is_empty());
     // Spliced in from the back, so that the earlier indices stay put.
@@ -104,12 +102,12 @@ pub(crate) fn reroute(
 /// triangle in that box. Only segments that the vertex-free balls about their ends leave
 /// half uncovered are tested, ends on the wall (a closed tube's far end is a vertex)
 /// excepted: a tube's line, its points a fraction of a radius apart, has none.
-fn through_wall(
-    mesh: &Mesh,
+fn through_wall<'a>(
+    mesh: &'a Mesh,
     topology: &Topology,
     line: &Line<'_>,
     near: &[Option<(VertexId, f64)>],
-) -> Vec<Through> {
+) -> Vec<Through<'a>> {
     let n = line.points.len();
     let through: Vec<usize> = (0..n.saturating_sub(1))
         .filter(|&i| {
@@ -137,15 +135,36 @@ fn through_wall(
         .collect();
     let faces = faces_in(mesh, topology, &boxes);
     let each = through.into_iter().zip(boxes).zip(faces);
-    each.map(|((at, bounds), faces)| Through { at, bounds, faces }).collect()
+    each.map(|((at, bounds), walls)| Through { at, bounds, walls }).collect()
 }
 
 /// A segment through the wall: its first point, the box its path is searched in, and the
 /// triangles in that box.
-struct Through {
+struct Through<'a> {
     at: usize,
     bounds: (DVec3, DVec3),
-    faces: Vec<[DVec3; 3]>,
+    walls: Walls<'a>,
+}
+
+/// The triangles in a box: the mesh's faces by index, and the lids across its openings.
+struct Walls<'a> {
+    mesh: &'a Mesh,
+    faces: Vec<u32>,
+    lids: Vec<[DVec3; 3]>,
+}
+
+impl Walls<'_> {
+    fn len(&self) -> usize {
+        self.faces.len() + self.lids.len()
+    }
+
+    fn get(&self, k: usize) -> [DVec3; 3] {
+        match self.faces.get(k) {
+            Some(&f) => self.mesh.triangles[f as usize]
+                .map(|v| DVec3::from(self.mesh.position(VertexId(v)).map(f64::from))),
+            None => self.lids[k - self.faces.len()],
+        }
+    }
 }
 
 /// The inner points of a path from point `i` of the line to point `j`, each moved to the
@@ -158,9 +177,9 @@ fn centred(
     line: &Line<'_>,
     (i, j): (usize, usize),
     path: &[DVec3],
-    faces: &[[DVec3; 3]],
+    grid: &Grid<'_>,
 ) -> Vec<Fill> {
-    let clear = |p: DVec3, q: DVec3| !faces.iter().any(|&t| segment_meets_triangle(p, q, t));
+    let clear = |p: DVec3, q: DVec3| grid.segment_clear(p, q);
     let seeds: Vec<VertexId> = line.walls[i].iter().chain(&line.walls[j]).copied().collect();
     let (a, b) = (path[0], path[path.len() - 1]);
     let mut out: Vec<Fill> = Vec::new();
@@ -185,24 +204,52 @@ fn centred(
 /// The triangles within each box: the mesh's faces, and a fan across each boundary loop
 /// from its vertices' mean (a lid, so that no path leaves the tube by an opening). One pass
 /// over the faces for all boxes.
-fn faces_in(mesh: &Mesh, topology: &Topology, boxes: &[(DVec3, DVec3)]) -> Vec<Vec<[DVec3; 3]>> {
+fn faces_in<'a>(mesh: &'a Mesh, topology: &Topology, boxes: &[(DVec3, DVec3)]) -> Vec<Walls<'a>> {
     let pos = |v: u32| DVec3::from(mesh.position(VertexId(v)).map(f64::from));
-    let mut out = vec![Vec::new(); boxes.len()];
-    let mut take = |t: [DVec3; 3]| {
+    let meets = |t: &[DVec3; 3], (blo, bhi): &(DVec3, DVec3)| {
         let (lo, hi) = (t[0].min(t[1]).min(t[2]), t[0].max(t[1]).max(t[2]));
-        for (k, (blo, bhi)) in boxes.iter().enumerate() {
-            if lo.cmple(*bhi).all() && hi.cmpge(*blo).all() {
-                out[k].push(t);
-            }
-        }
+        lo.cmple(*bhi).all() && hi.cmpge(*blo).all()
     };
-    for t in &mesh.triangles {
-        take(t.map(pos));
-    }
+    let all = boxes
+        .iter()
+        .fold((DVec3::INFINITY, DVec3::NEG_INFINITY), |(lo, hi), b| (lo.min(b.0), hi.max(b.1)));
+    // In parallel blocks, each block's faces in order.
+    let blocks: Vec<Vec<Vec<u32>>> = mesh
+        .triangles
+        .par_chunks(BLOCK)
+        .enumerate()
+        .map(|(k, block)| {
+            let mut found = vec![Vec::new(); boxes.len()];
+            for (f, t) in block.iter().enumerate() {
+                let t = t.map(pos);
+                if !meets(&t, &all) {
+                    continue;
+                }
+                for (faces, bx) in found.iter_mut().zip(boxes) {
+                    if meets(&t, bx) {
+                        faces.push((k * BLOCK + f) as u32);
+                    }
+                }
+            }
+            found
+        })
+        .collect();
+    let mut out: Vec<Walls<'a>> = (0..boxes.len())
+        .map(|b| Walls {
+            mesh,
+            faces: blocks.iter().flat_map(|x| &x[b]).copied().collect(),
+            lids: Vec::new(),
+        })
+        .collect();
     for lp in topology.boundary_loops().iter() {
         let centre = lp.iter().map(|v| pos(v.0)).sum::<DVec3>() / lp.len().max(1) as f64;
         for (k, v) in lp.iter().enumerate() {
-            take([centre, pos(v.0), pos(lp[(k + 1) % lp.len()].0)]);
+            let t = [centre, pos(v.0), pos(lp[(k + 1) % lp.len()].0)];
+            for (walls, bx) in out.iter_mut().zip(boxes) {
+                if meets(&t, bx) {
+                    walls.lids.push(t);
+                }
+            }
         }
     }
     out
@@ -219,17 +266,17 @@ struct Grid<'a> {
     dims: [usize; 3],
     offsets: Vec<u32>,
     cells: Vec<u32>,
-    faces: &'a [[DVec3; 3]],
+    walls: &'a Walls<'a>,
 }
 
 impl<'a> Grid<'a> {
     /// Cells an eighth of `clear` across (the ends' distance from the wall), coarser where
     /// that would make more than `CELLS_PER_FACE` cells a face in the box (a grid the
     /// surface can justify) or `MAX_CELLS`; `None` for a degenerate box or too many listings.
-    fn new(lo: DVec3, hi: DVec3, clear: f64, faces: &'a [[DVec3; 3]]) -> Option<Self> {
+    fn new(lo: DVec3, hi: DVec3, clear: f64, walls: &'a Walls<'a>) -> Option<Self> {
         let extent = hi - lo;
         let volume = extent.x * extent.y * extent.z;
-        let cells = (CELLS_PER_FACE * faces.len()).clamp(MIN_CELLS, MAX_CELLS);
+        let cells = (CELLS_PER_FACE * walls.len()).clamp(MIN_CELLS, MAX_CELLS);
         let h = (clear / 8.0).max((volume / cells as f64).cbrt());
         if !(h.is_finite() && h > 0.0) {
             return None;
@@ -258,26 +305,27 @@ impl<'a> Grid<'a> {
                 }
             }
         };
-        for t in faces {
-            let [(x0, x1), (y0, y1), (z0, z1)] = range(t);
+        for k in 0..walls.len() {
+            let t = walls.get(k);
+            let [(x0, x1), (y0, y1), (z0, z1)] = range(&t);
             listings += (x1 - x0 + 1) * (y1 - y0 + 1) * (z1 - z0 + 1);
             if listings > MAX_LISTINGS {
                 return None;
             }
-            each(t, &mut |c| offsets[c + 1] += 1);
+            each(&t, &mut |c| offsets[c + 1] += 1);
         }
         for c in 0..count {
             offsets[c + 1] += offsets[c];
         }
         let mut fill = offsets.clone();
         let mut cells = vec![0u32; listings];
-        for (k, t) in faces.iter().enumerate() {
-            each(t, &mut |c| {
+        for k in 0..walls.len() {
+            each(&walls.get(k), &mut |c| {
                 cells[fill[c] as usize] = k as u32;
                 fill[c] += 1;
             });
         }
-        Some(Self { lo, h, clear, dims, offsets, cells, faces })
+        Some(Self { lo, h, clear, dims, offsets, cells, walls })
     }
 
     fn centre(&self, c: usize) -> DVec3 {
@@ -300,8 +348,54 @@ impl<'a> Grid<'a> {
 
     /// Whether the segment from `p` to `q`, within cells `c` and `d`, meets no listed face.
     fn clear(&self, p: DVec3, q: DVec3, c: usize, d: usize) -> bool {
-        let meets = |&f: &u32| segment_meets_triangle(p, q, self.faces[f as usize]);
+        let meets = |&f: &u32| segment_meets_triangle(p, q, self.walls.get(f as usize));
         !self.listed(c).iter().any(meets) && (c == d || !self.listed(d).iter().any(meets))
+    }
+
+    /// Whether the segment from `p` to `q` meets no listed face: the faces of every cell it
+    /// passes through (Amanatides and Woo's walk); `false` if it leaves the grid.
+    fn segment_clear(&self, p: DVec3, q: DVec3) -> bool {
+        let (Some(first), Some(last)) = (self.cell_of(p), self.cell_of(q)) else { return false };
+        let [nx, ny, _] = self.dims;
+        let coords = |c: usize| [c % nx, (c / nx) % ny, c / (nx * ny)].map(|x| x as i64);
+        let (mut at, stop) = (coords(first), coords(last));
+        let (g, d) = ((p - self.lo) / self.h, (q - p) / self.h);
+        let step = [0, 1, 2].map(|k| {
+            if d[k] > 0.0 {
+                1
+            } else if d[k] < 0.0 {
+                -1
+            } else {
+                0
+            }
+        });
+        let mut next = [0, 1, 2].map(|k| match step[k] {
+            1 => (at[k] as f64 + 1.0 - g[k]) / d[k],
+            -1 => (g[k] - at[k] as f64) / -d[k],
+            _ => f64::INFINITY,
+        });
+        let delta = [0, 1, 2].map(|k| 1.0 / d[k].abs());
+        let meets = |c: usize| {
+            self.listed(c).iter().any(|&f| segment_meets_triangle(p, q, self.walls.get(f as usize)))
+        };
+        let moves: i64 = (0..3).map(|k| (stop[k] - at[k]).abs()).sum();
+        for _ in 0..=moves {
+            let c = at[0] as usize + nx * (at[1] as usize + ny * at[2] as usize);
+            if meets(c) {
+                return false;
+            }
+            if at == stop {
+                return true;
+            }
+            let k = (0..3).min_by(|&x, &y| next[x].total_cmp(&next[y])).expect("three axes");
+            at[k] += step[k];
+            next[k] += delta[k];
+            if at[k] < 0 || at[k] >= self.dims[k] as i64 {
+                return false;
+            }
+        }
+        // Rounding took the walk off the segment's cells: not known to be clear.
+        false
     }
 
     fn neighbours(&self, c: usize) -> impl Iterator<Item = usize> + '_ {
@@ -398,8 +492,8 @@ impl<'a> Grid<'a> {
 
 /// The path's points a `spacing` or so apart along it, its ends kept: from each kept point,
 /// the farthest point within `spacing` along the path whose segment from it meets no face.
-fn thinned(path: &[DVec3], faces: &[[DVec3; 3]], spacing: f64) -> Vec<DVec3> {
-    let clear = |p: DVec3, q: DVec3| !faces.iter().any(|&t| segment_meets_triangle(p, q, t));
+fn thinned(path: &[DVec3], grid: &Grid<'_>, spacing: f64) -> Vec<DVec3> {
+    let clear = |p: DVec3, q: DVec3| grid.segment_clear(p, q);
     let mut kept = vec![path[0]];
     let mut at = 0;
     while at + 1 < path.len() {
@@ -451,6 +545,9 @@ const ON_WALL: f64 = 0.01;
 
 /// How many of the line's next points a rerouted path may rejoin it at.
 const REJOIN: usize = 16;
+
+/// Faces a block of the scan for the boxes' faces takes.
+const BLOCK: usize = 1 << 14;
 
 /// Most segments rerouted on one line (their boxes' faces are gathered in one pass over the
 /// mesh's).
