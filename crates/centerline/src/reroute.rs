@@ -6,7 +6,8 @@
 //! it the stretch of lumen it skips. Such a segment is found exactly (its faces), and the
 //! lumen between its ends is searched on a grid local to it: grid points joined where the
 //! step between them meets no face (nor a lid across an opening), the path between the ends
-//! kept to the middle by the grid's distance from the faces. Its points become the line's.
+//! kept to the middle by the grid's distance from the faces. Its points, each moved to its
+//! cut's centroid where that cut is plausible, become the line's.
 
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
@@ -82,8 +83,9 @@ pub(crate) fn reroute(
                 break;
             }
         }
-        let spacing = 0.5 * line.radii[i].min(line.radii[j]);
-        let kept = thinned(&path, &grid, spacing);
+        // Half the ends' radius apart (or their clearance, where an end has no section).
+        let r = line.radii[i].min(line.radii[j]);
+        let kept = thinned(&path, &grid, 0.5 * if r > 0.0 { r } else { clear });
         edits.push((i, j, centred(mesh, topology, &line, (i, j), &kept, &grid)));
     }
     let changed = !(edits.is_empty() && stray.is_empty());
