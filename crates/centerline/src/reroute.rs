@@ -179,7 +179,7 @@ fn centred(
     line: &Line<'_>,
     (i, j): (usize, usize),
     path: &[DVec3],
-    grid: &Grid<'_>,
+    grid: &Grid,
 ) -> Vec<Fill> {
     let clear = |p: DVec3, q: DVec3| grid.segment_clear(p, q);
     let seeds: Vec<VertexId> = line.walls[i].iter().chain(&line.walls[j]).copied().collect();
@@ -215,6 +215,18 @@ fn faces_in<'a>(mesh: &'a Mesh, topology: &Topology, boxes: &[(DVec3, DVec3)]) -
     let all = boxes
         .iter()
         .fold((DVec3::INFINITY, DVec3::NEG_INFINITY), |(lo, hi), b| (lo.min(b.0), hi.max(b.1)));
+    // Each vertex's side of the union box, a bit for each of its six planes: a face's box
+    // misses it where its corners share a bit. A byte a vertex stays in cache where the
+    // positions, gathered in the faces' order, would not.
+    let sides: Vec<u8> = mesh
+        .positions
+        .par_iter()
+        .map(|p| {
+            let p = DVec3::from(p.map(f64::from));
+            let (below, above) = (p.cmplt(all.0).bitmask(), p.cmpgt(all.1).bitmask());
+            (below | above << 3) as u8
+        })
+        .collect();
     // In parallel blocks, each block's faces in order.
     let blocks: Vec<Vec<Vec<u32>>> = mesh
         .triangles
@@ -223,10 +235,10 @@ fn faces_in<'a>(mesh: &'a Mesh, topology: &Topology, boxes: &[(DVec3, DVec3)]) -
         .map(|(k, block)| {
             let mut found = vec![Vec::new(); boxes.len()];
             for (f, t) in block.iter().enumerate() {
-                let t = t.map(pos);
-                if !meets(&t, &all) {
+                if t.iter().fold(u8::MAX, |m, &v| m & sides[v as usize]) != 0 {
                     continue;
                 }
+                let t = t.map(pos);
                 for (faces, bx) in found.iter_mut().zip(boxes) {
                     if meets(&t, bx) {
                         faces.push((k * BLOCK + f) as u32);
@@ -260,7 +272,7 @@ fn faces_in<'a>(mesh: &'a Mesh, topology: &Topology, boxes: &[(DVec3, DVec3)]) -
 /// A grid over a box, each cell listing the triangles whose bounding boxes meet it: a step
 /// between neighbouring cells' centres lies within the two cells, so those lists hold every
 /// triangle it can meet.
-struct Grid<'a> {
+struct Grid {
     lo: DVec3,
     h: f64,
     /// The ends' distance from the nearest vertex.
@@ -268,14 +280,16 @@ struct Grid<'a> {
     dims: [usize; 3],
     offsets: Vec<u32>,
     cells: Vec<u32>,
-    walls: &'a Walls<'a>,
+    /// The box's triangles, gathered once: the cells' lists index them, and the walls'
+    /// vertices are scattered through the mesh's positions.
+    triangles: Vec<[DVec3; 3]>,
 }
 
-impl<'a> Grid<'a> {
+impl Grid {
     /// Cells an eighth of `clear` across (the ends' distance from the wall), coarser where
     /// that would make more than `CELLS_PER_FACE` cells a face in the box (a grid the
     /// surface can justify) or `MAX_CELLS`; `None` for a degenerate box or too many listings.
-    fn new(lo: DVec3, hi: DVec3, clear: f64, walls: &'a Walls<'a>) -> Option<Self> {
+    fn new(lo: DVec3, hi: DVec3, clear: f64, walls: &Walls<'_>) -> Option<Self> {
         let extent = hi - lo;
         let volume = extent.x * extent.y * extent.z;
         let cells = (CELLS_PER_FACE * walls.len()).clamp(MIN_CELLS, MAX_CELLS);
@@ -307,27 +321,27 @@ impl<'a> Grid<'a> {
                 }
             }
         };
-        for k in 0..walls.len() {
-            let t = walls.get(k);
-            let [(x0, x1), (y0, y1), (z0, z1)] = range(&t);
+        let triangles: Vec<[DVec3; 3]> = (0..walls.len()).map(|k| walls.get(k)).collect();
+        for t in &triangles {
+            let [(x0, x1), (y0, y1), (z0, z1)] = range(t);
             listings += (x1 - x0 + 1) * (y1 - y0 + 1) * (z1 - z0 + 1);
             if listings > MAX_LISTINGS {
                 return None;
             }
-            each(&t, &mut |c| offsets[c + 1] += 1);
+            each(t, &mut |c| offsets[c + 1] += 1);
         }
         for c in 0..count {
             offsets[c + 1] += offsets[c];
         }
         let mut fill = offsets.clone();
         let mut cells = vec![0u32; listings];
-        for k in 0..walls.len() {
-            each(&walls.get(k), &mut |c| {
+        for (k, t) in triangles.iter().enumerate() {
+            each(t, &mut |c| {
                 cells[fill[c] as usize] = k as u32;
                 fill[c] += 1;
             });
         }
-        Some(Self { lo, h, clear, dims, offsets, cells, walls })
+        Some(Self { lo, h, clear, dims, offsets, cells, triangles })
     }
 
     fn centre(&self, c: usize) -> DVec3 {
@@ -350,7 +364,7 @@ impl<'a> Grid<'a> {
 
     /// Whether the segment from `p` to `q`, within cells `c` and `d`, meets no listed face.
     fn clear(&self, p: DVec3, q: DVec3, c: usize, d: usize) -> bool {
-        let meets = |&f: &u32| segment_meets_triangle(p, q, self.walls.get(f as usize));
+        let meets = |&f: &u32| segment_meets_triangle(p, q, self.triangles[f as usize]);
         !self.listed(c).iter().any(meets) && (c == d || !self.listed(d).iter().any(meets))
     }
 
@@ -378,7 +392,7 @@ impl<'a> Grid<'a> {
         });
         let delta = [0, 1, 2].map(|k| 1.0 / d[k].abs());
         let meets = |c: usize| {
-            self.listed(c).iter().any(|&f| segment_meets_triangle(p, q, self.walls.get(f as usize)))
+            self.listed(c).iter().any(|&f| segment_meets_triangle(p, q, self.triangles[f as usize]))
         };
         let moves: i64 = (0..3).map(|k| (stop[k] - at[k]).abs()).sum();
         for _ in 0..=moves {
@@ -415,27 +429,12 @@ impl<'a> Grid<'a> {
         .flatten()
     }
 
-    /// Cells' distances, in steps, from the nearest cell that lists a face.
+    /// Cells' distances, in steps, from the nearest cell that lists a face (`u32::MAX` where
+    /// none does).
     fn depths(&self) -> Vec<u32> {
         let count = self.offsets.len() - 1;
-        let mut depth = vec![u32::MAX; count];
-        let mut queue = std::collections::VecDeque::new();
-        for (c, d) in depth.iter_mut().enumerate() {
-            if !self.listed(c).is_empty() {
-                *d = 0;
-                queue.push_back(c);
-            }
-        }
-        while let Some(c) = queue.pop_front() {
-            let next = depth[c] + 1;
-            for d in self.neighbours(c) {
-                if depth[d] == u32::MAX {
-                    depth[d] = next;
-                    queue.push_back(d);
-                }
-            }
-        }
-        depth
+        let seeds = (0..count).map(|c| if self.listed(c).is_empty() { u32::MAX } else { 0 });
+        city_block(self.dims, seeds.collect())
     }
 
     /// The path from `a` to `b` through cell centres, each step meeting no face, a step's
@@ -492,9 +491,47 @@ impl<'a> Grid<'a> {
     }
 }
 
+/// The city-block distance of each cell of a grid of `dims` from the nearest cell that is 0
+/// in `depth` (the others `u32::MAX`): what a breadth-first search from those cells gives,
+/// but in two sweeps of the grid, each cell taking the least of its three neighbours behind
+/// it plus one (a shortest path can make all its steps up first and all its steps down
+/// after, and each sweep follows one kind).
+fn city_block([nx, ny, nz]: [usize; 3], mut depth: Vec<u32>) -> Vec<u32> {
+    let strides = [1, nx, nx * ny];
+    let sweep = |depth: &mut [u32], at: [usize; 3], back: bool| {
+        let c = at[0] + nx * (at[1] + ny * at[2]);
+        let mut d = depth[c];
+        for k in 0..3 {
+            let behind = match back {
+                false => (at[k] > 0).then(|| c - strides[k]),
+                true => (at[k] + 1 < [nx, ny, nz][k]).then(|| c + strides[k]),
+            };
+            if let Some(m) = behind {
+                d = d.min(depth[m].saturating_add(1));
+            }
+        }
+        depth[c] = d;
+    };
+    for z in 0..nz {
+        for y in 0..ny {
+            for x in 0..nx {
+                sweep(&mut depth, [x, y, z], false);
+            }
+        }
+    }
+    for z in (0..nz).rev() {
+        for y in (0..ny).rev() {
+            for x in (0..nx).rev() {
+                sweep(&mut depth, [x, y, z], true);
+            }
+        }
+    }
+    depth
+}
+
 /// The path's points a `spacing` or so apart along it, its ends kept: from each kept point,
 /// the farthest point within `spacing` along the path whose segment from it meets no face.
-fn thinned(path: &[DVec3], grid: &Grid<'_>, spacing: f64) -> Vec<DVec3> {
+fn thinned(path: &[DVec3], grid: &Grid, spacing: f64) -> Vec<DVec3> {
     let clear = |p: DVec3, q: DVec3| grid.segment_clear(p, q);
     let mut kept = vec![path[0]];
     let mut at = 0;
@@ -592,6 +629,48 @@ mod tests {
             walls: &mut line.walls,
         };
         reroute(mesh, topology, view, &near)
+    }
+
+    /// The slow reference for `city_block`: a breadth-first search from every seed.
+    fn breadth_first([nx, ny, nz]: [usize; 3], seeds: &[u32]) -> Vec<u32> {
+        let mut depth = seeds.to_vec();
+        let mut queue: std::collections::VecDeque<usize> =
+            (0..depth.len()).filter(|&c| depth[c] == 0).collect();
+        while let Some(c) = queue.pop_front() {
+            let (x, y, z) = (c % nx, (c / nx) % ny, c / (nx * ny));
+            let steps = [
+                (x > 0).then(|| c - 1),
+                (x + 1 < nx).then(|| c + 1),
+                (y > 0).then(|| c - nx),
+                (y + 1 < ny).then(|| c + nx),
+                (z > 0).then(|| c - nx * ny),
+                (z + 1 < nz).then(|| c + nx * ny),
+            ];
+            for d in steps.into_iter().flatten() {
+                if depth[d] == u32::MAX {
+                    depth[d] = depth[c] + 1;
+                    queue.push_back(d);
+                }
+            }
+        }
+        depth
+    }
+
+    #[test]
+    fn two_sweeps_give_the_breadth_first_depths() {
+        let mut state = 0x9e37_79b9_7f4a_7c15u64;
+        let mut next = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            state
+        };
+        for (dims, in_100) in [([7, 5, 9], 3), ([1, 1, 40], 5), ([12, 11, 1], 1), ([6, 6, 6], 0)] {
+            let count = dims[0] * dims[1] * dims[2];
+            let seeds: Vec<u32> =
+                (0..count).map(|_| if next() % 100 < in_100 { 0 } else { u32::MAX }).collect();
+            assert_eq!(city_block(dims, seeds.clone()), breadth_first(dims, &seeds), "{dims:?}");
+        }
     }
 
     #[test]
