@@ -352,10 +352,13 @@ impl Surface<'_> {
 /// through the wall rerouted through the lumen, with their inscribed radii.
 pub(crate) fn finish(mesh: &Mesh, topology: &Topology, mut raw: RawLine) -> Centerline {
     fill_chords(mesh, topology, &mut raw);
+    // Inner points only: an end is an opening's centroid or a junction, which a junction's
+    // other branches start or end at too (it can be a cut's centroid, kept by `join`).
+    let inner = 1..raw.points.len().saturating_sub(1);
     for &(centroid, pole) in &raw.crescents {
-        if let Some(k) = raw.points.iter().position(|p| *p == centroid) {
+        if let Some(k) = raw.points[inner.clone()].iter().position(|p| *p == centroid) {
             // A pole does not move with its cut's tilt as a centroid does.
-            (raw.points[k], raw.normals[k]) = (pole, DVec3::ZERO);
+            (raw.points[k + 1], raw.normals[k + 1]) = (pole, DVec3::ZERO);
         }
     }
     drop_revisits(&mut raw);
