@@ -72,7 +72,7 @@ fn chord_cuts(mesh: &Mesh, topology: &Topology, line: &RawLine, i: usize) -> Opt
     let seeds = line.walls[i].iter().chain(&line.walls[i + 1]).copied();
     let (start, clearance) = nearest_vertex(mesh, topology, (a + b) / 2.0, seeds)?;
     let near = clearance < CLEARANCE * r || nears_wall(mesh, topology, a, b, r, start);
-    let crosses = || crosses_wall(mesh, topology, a, b, r, start);
+    let crosses = || crosses_wall(mesh, topology, a, b, r, &[start]);
     let steps = ((length / (0.5 * r)).floor() as usize).min(MAX_CUTS);
     let chord = (b - a) / length;
     if near {
@@ -185,23 +185,24 @@ impl Hermite {
 
 /// Whether the chord from `a` to `b` passes through a face of the surface: the faces round
 /// the vertices within a quarter radius more than the chord's half-length of its middle that
-/// the surface joins to `start` there (the nearest wall's). Exact where [`nears_wall`]'s
-/// clearances are not: on a coarse mesh a chord through a bend's inner wall can keep the
-/// nearest vertices half a radius away.
+/// the surface joins to one of `starts` there (the nearest wall's). Exact where
+/// [`nears_wall`]'s clearances are not: on a coarse mesh a chord through a bend's inner wall
+/// can keep the nearest vertices half a radius away.
 pub(crate) fn crosses_wall(
     mesh: &Mesh,
     topology: &Topology,
     a: DVec3,
     b: DVec3,
     r: f64,
-    start: VertexId,
+    starts: &[VertexId],
 ) -> bool {
     let pos = |v: VertexId| DVec3::from(mesh.position(v).map(f64::from));
     let middle = (a + b) / 2.0;
     let reach = a.distance(b) / 2.0 + 0.25 * r;
     let in_ball = |w: u32| pos(VertexId(w)).distance_squared(middle) <= reach * reach;
-    let mut seen = ahash::AHashSet::from_iter([start]);
-    let mut queue = std::collections::VecDeque::from([start]);
+    let mut seen = ahash::AHashSet::default();
+    let mut queue: std::collections::VecDeque<VertexId> =
+        starts.iter().copied().filter(|&v| seen.insert(v)).collect();
     while let Some(v) = queue.pop_front() {
         for h in topology.half_edges_from(v) {
             let corners = mesh.triangles[h.face().idx()];
@@ -402,12 +403,12 @@ pub(crate) mod tests {
         assert!(off_axis(&tube, (a + b) / 2.0) > 1.0, "the chord leaves the tube");
         let seeds = line.walls[i].iter().copied();
         let (start, _) = nearest_vertex(mesh, &topology, (a + b) / 2.0, seeds).unwrap();
-        assert!(crosses_wall(mesh, &topology, a, b, r, start));
+        assert!(crosses_wall(mesh, &topology, a, b, r, &[start]));
         let (inner, inner_topology, short, _) = chord_line(2.5);
         let (c, d) = (short.points[0], short.points[1]);
         let seeds = short.walls[0].iter().copied();
         let (near, _) = nearest_vertex(&inner.mesh, &inner_topology, (c + d) / 2.0, seeds).unwrap();
-        assert!(!crosses_wall(&inner.mesh, &inner_topology, c, d, r, near));
+        assert!(!crosses_wall(&inner.mesh, &inner_topology, c, d, r, &[near]));
         // Along the curve that leaves and meets the line's own directions the cuts are
         // sections of the tube, on its axis.
         let bend = Hermite::new(&line, i, r);

@@ -99,8 +99,8 @@ pub(crate) fn reroute(
     changed
 }
 
-/// The segments of `line` that pass through a face (the faces about the nearest wall, as a
-/// chord is tested), each with the box round it that a path is searched in and every
+/// The segments of `line` that pass through a face (the faces about the walls nearest its
+/// middle, as a chord is tested), each with the box round it that a path is searched in and every
 /// triangle in that box. Only segments that the vertex-free balls about their ends leave
 /// half uncovered are tested, ends on the wall (a closed tube's far end is a vertex)
 /// excepted: a tube's line, its points a fraction of a radius apart, has none.
@@ -113,14 +113,17 @@ fn through_wall<'a>(
     let n = line.points.len();
     let through: Vec<usize> = (0..n.saturating_sub(1))
         .filter(|&i| {
-            let (Some((va, ca)), Some((_, cb))) = (near[i], near[i + 1]) else { return false };
+            let (Some((va, ca)), Some((vb, cb))) = (near[i], near[i + 1]) else { return false };
             let (a, b) = (line.points[i], line.points[i + 1]);
             let length = a.distance(b);
             if length <= COVERED * (ca + cb) || ca.min(cb) <= ON_WALL * length {
                 return false;
             }
-            let start = nearest_vertex(mesh, topology, (a + b) / 2.0, [va]).map_or(va, |(v, _)| v);
-            crosses_wall(mesh, topology, a, b, line.radii[i].min(line.radii[i + 1]), start)
+            // The walls nearest the middle found from either end's: a descent stops in the
+            // first valley it reaches, which can lie outside the ball the test looks in.
+            let start = |v| nearest_vertex(mesh, topology, (a + b) / 2.0, [v]).map_or(v, |n| n.0);
+            let r = line.radii[i].min(line.radii[i + 1]);
+            crosses_wall(mesh, topology, a, b, r, &[start(va), start(vb)])
         })
         .take(MAX_REROUTES)
         .collect();

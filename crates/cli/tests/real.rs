@@ -518,6 +518,25 @@ fn the_trunks_segments_stay_inside_where_they_had_cut_through_the_wall() {
     assert!(ratio < 1.05 && covered >= 0.99, "length {ratio}, {covered} of the midline covered");
 }
 
+/// GCA 00090's small intestine subdivided once. A junction there fell on a waisted cut's
+/// centroid, which the parent alone then traded for the cut's pole: its children started 7.9
+/// and 2.2 mm from its end, and the trunk ran from that end to a child's second point through
+/// the wall. That segment's test for the wall looked only from the wall nearest one of its
+/// ends, whose descent towards the segment's middle stopped 12 mm from it. Every branch
+/// starts where its parent ends, and no trunk segment meets a face.
+#[test]
+fn the_small_intestines_branches_meet_at_their_junctions_subdivided() {
+    let Some((mesh, _)) = gca00090("small") else { return };
+    let finer = subdivided(&mesh);
+    let tree = extract_tree(&finer, &Options::default()).unwrap();
+    for (b, parent) in tree.parents.iter().enumerate() {
+        let Some(p) = *parent else { continue };
+        let (end, start) = (tree.branches[p].points.last(), tree.branches[b].points.first());
+        assert_eq!(end, start, "branch {b} does not start at its parent {p}'s end");
+    }
+    assert_eq!(segment_through_a_face(&mesh, &trunk_line(&finer, false)), None);
+}
+
 /// The 00020 ileum with its vertices and faces renumbered (a fixed shuffle): the same trunk.
 /// A cut's walk started at the seed's first edge across the plane, in the numbering's order;
 /// where the plane passes the seed's faces twice that picked another loop, and this trunk
