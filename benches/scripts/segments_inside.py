@@ -5,9 +5,11 @@
 
 Inside is judged by the generalized winding number of the surface's triangles (Jacobson et
 al. 2013), which stays near 1 inside an open tube away from its openings, so it needs no
-watertight mesh and no consistent orientation beyond the majority's. Each segment within a
-branch is sampled at 0.1, 0.2, ..., 0.9 of its length. The line's first and last points lie on
-an opening or on the wall, so they are listed but not judged. Prints one JSON object. Needs
+watertight mesh and no consistent orientation beyond the majority's; each opening is closed
+by a lid (a fan from its vertices' mean), so that near an opening it is as firm as away from
+one, and a segment through an opening leaves. Each segment within a branch is sampled at 0.1,
+0.2, ..., 0.9 of its length. The line's first and last points lie on an opening or on the
+wall, so they are listed but not judged. Prints one JSON object. Needs
 numpy and meshio (reads what meshio reads; for a legacy VTK POLYDATA file, convert it first,
 e.g. with subdivide.py K=0).
 """
@@ -32,10 +34,38 @@ def winding_numbers(vertices, faces, queries):
     return out
 
 
+def lids(vertices, faces):
+    """A fan across each opening from its vertices' mean, wound as the faces beside it are:
+    with them an open tube has an inside, so a point or segment beside or through an opening
+    is judged as firmly as one away from it. Each directed edge that no face runs the other
+    way round is on an opening; following them edge to edge gives the loops."""
+    edges = {(int(a), int(b)) for f in faces for a, b in ((f[0], f[1]), (f[1], f[2]), (f[2], f[0]))}
+    nxt = {}
+    for a, b in edges:
+        if (b, a) not in edges:
+            nxt.setdefault(b, a)  # the lid runs each boundary edge the other way
+    verts, tris = [], []
+    while nxt:
+        start, at = nxt.popitem()
+        loop = [start]
+        while at != start and at is not None:
+            loop.append(at)
+            at = nxt.pop(at, None)
+        if len(loop) < 3:
+            continue
+        centre = len(vertices) + len(verts)
+        verts.append(vertices[loop].mean(axis=0))
+        tris += [[loop[k], loop[(k + 1) % len(loop)], centre] for k in range(len(loop))]
+    if not tris:
+        return vertices, faces
+    return np.vstack([vertices, verts]), np.vstack([faces, np.array(tris)])
+
+
 def main(surface, centerline):
     mesh = meshio.read(surface)
     vertices = mesh.points.astype(float)
     faces = np.concatenate([c.data for c in mesh.cells if c.type == "triangle"])
+    vertices, faces = lids(vertices, faces)
     rows = list(csv.DictReader(open(centerline)))
     points = np.array([[float(r[c]) for c in "xyz"] for r in rows])
     branch = np.array([int(r.get("branch") or 0) for r in rows])
