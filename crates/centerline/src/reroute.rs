@@ -417,19 +417,8 @@ impl Grid {
         false
     }
 
-    fn neighbours(&self, c: usize) -> impl Iterator<Item = usize> + '_ {
-        let [nx, ny, nz] = self.dims;
-        let (x, y, z) = (c % nx, (c / nx) % ny, c / (nx * ny));
-        [
-            (x > 0).then(|| c - 1),
-            (x + 1 < nx).then(|| c + 1),
-            (y > 0).then(|| c - nx),
-            (y + 1 < ny).then(|| c + nx),
-            (z > 0).then(|| c - nx * ny),
-            (z + 1 < nz).then(|| c + nx * ny),
-        ]
-        .into_iter()
-        .flatten()
+    fn neighbours(&self, c: usize) -> impl Iterator<Item = usize> {
+        neighbours(self.dims, c)
     }
 
     /// Cells' distances, in steps, from the nearest cell that lists a face (`u32::MAX` where
@@ -492,6 +481,21 @@ impl Grid {
         path.reverse();
         Some(path)
     }
+}
+
+/// The cells beside cell `c` of a grid of `dims`, across its faces.
+fn neighbours([nx, ny, nz]: [usize; 3], c: usize) -> impl Iterator<Item = usize> {
+    let (x, y, z) = (c % nx, (c / nx) % ny, c / (nx * ny));
+    [
+        (x > 0).then(|| c - 1),
+        (x + 1 < nx).then(|| c + 1),
+        (y > 0).then(|| c - nx),
+        (y + 1 < ny).then(|| c + nx),
+        (z > 0).then(|| c - nx * ny),
+        (z + 1 < nz).then(|| c + nx * ny),
+    ]
+    .into_iter()
+    .flatten()
 }
 
 /// The city-block distance of each cell of a grid of `dims` from the nearest cell that is 0
@@ -635,21 +639,12 @@ mod tests {
     }
 
     /// The slow reference for `city_block`: a breadth-first search from every seed.
-    fn breadth_first([nx, ny, nz]: [usize; 3], seeds: &[u32]) -> Vec<u32> {
+    fn breadth_first(dims: [usize; 3], seeds: &[u32]) -> Vec<u32> {
         let mut depth = seeds.to_vec();
         let mut queue: std::collections::VecDeque<usize> =
             (0..depth.len()).filter(|&c| depth[c] == 0).collect();
         while let Some(c) = queue.pop_front() {
-            let (x, y, z) = (c % nx, (c / nx) % ny, c / (nx * ny));
-            let steps = [
-                (x > 0).then(|| c - 1),
-                (x + 1 < nx).then(|| c + 1),
-                (y > 0).then(|| c - nx),
-                (y + 1 < ny).then(|| c + nx),
-                (z > 0).then(|| c - nx * ny),
-                (z + 1 < nz).then(|| c + nx * ny),
-            ];
-            for d in steps.into_iter().flatten() {
+            for d in neighbours(dims, c) {
                 if depth[d] == u32::MAX {
                     depth[d] = depth[c] + 1;
                     queue.push_back(d);
