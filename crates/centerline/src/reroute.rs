@@ -100,9 +100,9 @@ pub(crate) fn reroute(
 }
 
 /// The segments of `line` that pass through a face (the faces about the walls nearest its
-/// middle, as a chord is tested), each with the box round it that a path is searched in and every
-/// triangle in that box. Only segments that the vertex-free balls about their ends leave
-/// half uncovered are tested, ends on the wall (a closed tube's far end is a vertex)
+/// middle, as a chord is tested), each with the box round it that a path is searched in and
+/// every triangle in that box. Only segments that the vertex-free balls about their ends
+/// leave half uncovered are tested, ends on the wall (a closed tube's far end is a vertex)
 /// excepted: a tube's line, its points a fraction of a radius apart, has none.
 fn through_wall<'a>(
     mesh: &'a Mesh,
@@ -431,7 +431,8 @@ impl Grid {
 
     /// The path from `a` to `b` through cell centres, each step meeting no face, a step's
     /// cost its length plus the square of the ends' clearance over the cell's depth (so the
-    /// path keeps to the middle of the lumen); `a` and `b` at its ends. `None` if none is found within the grid.
+    /// path keeps to the middle of the lumen); `a` and `b` at its ends. `None` if none is
+    /// found within the grid.
     fn path(&self, a: DVec3, b: DVec3) -> Option<Vec<DVec3>> {
         let (ca, cb) = (self.cell_of(a)?, self.cell_of(b)?);
         let (ma, mb) = (self.centre(ca), self.centre(cb));
