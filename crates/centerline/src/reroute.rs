@@ -40,8 +40,7 @@ pub(crate) fn reroute(
 ) -> bool {
     let mut near = near.to_vec();
     let mut through = through_wall(mesh, topology, &line, &near);
-    let stray: Vec<usize> =
-        through.windows(2).filter(|w| w[1].at == w[0].at + 1).map(|w| w[1].at).collect();
+    let stray: Vec<usize> = through.windows(2).filter(|w| w[1] == w[0] + 1).map(|w| w[1]).collect();
     for &i in stray.iter().rev() {
         line.points.remove(i);
         line.radii.remove(i);
@@ -54,7 +53,7 @@ pub(crate) fn reroute(
     }
     // Each edit replaces the points between i and j with a path's.
     let mut edits: Vec<(usize, usize, Vec<Fill>)> = Vec::new();
-    for Through { at: i, bounds: (lo, hi), walls } in &through {
+    for Through { at: i, bounds: (lo, hi), walls } in &boxed(mesh, topology, &line, through) {
         let i = *i;
         if edits.last().is_some_and(|&(_, j, _)| i < j) {
             continue;
@@ -99,19 +98,19 @@ pub(crate) fn reroute(
     changed
 }
 
-/// The segments of `line` that pass through a face (the faces about the walls nearest its
-/// middle, as a chord is tested), each with the box round it that a path is searched in and
-/// every triangle in that box. Only segments that the vertex-free balls about their ends
-/// leave half uncovered are tested, ends on the wall (a closed tube's far end is a vertex)
-/// excepted: a tube's line, its points a fraction of a radius apart, has none.
-fn through_wall<'a>(
-    mesh: &'a Mesh,
+/// The first points of the segments of `line` that pass through a face (the faces about the
+/// walls nearest its middle, as a chord is tested). Only segments that the vertex-free balls
+/// about their ends leave half uncovered are tested, ends on the wall (a closed tube's far
+/// end is a vertex) excepted: a tube's line, its points a fraction of a radius apart, has
+/// none.
+fn through_wall(
+    mesh: &Mesh,
     topology: &Topology,
     line: &Line<'_>,
     near: &[Option<(VertexId, f64)>],
-) -> Vec<Through<'a>> {
+) -> Vec<usize> {
     let n = line.points.len();
-    let through: Vec<usize> = (0..n.saturating_sub(1))
+    (0..n.saturating_sub(1))
         .filter(|&i| {
             let (Some((va, ca)), Some((vb, cb))) = (near[i], near[i + 1]) else { return false };
             let (a, b) = (line.points[i], line.points[i + 1]);
@@ -126,7 +125,17 @@ fn through_wall<'a>(
             crosses_wall(mesh, topology, a, b, r, &[start(va), start(vb)])
         })
         .take(MAX_REROUTES)
-        .collect();
+        .collect()
+}
+
+/// Each segment of `line` that `through` starts, with the box round it that a path is
+/// searched in and every triangle in that box (one pass over the mesh's faces for all).
+fn boxed<'a>(
+    mesh: &'a Mesh,
+    topology: &Topology,
+    line: &Line<'_>,
+    through: Vec<usize>,
+) -> Vec<Through<'a>> {
     if through.is_empty() {
         return Vec::new();
     }

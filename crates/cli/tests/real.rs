@@ -89,24 +89,28 @@ impl Inside {
             DVec3::new(0.8, 0.6, -0.1),
             DVec3::new(-0.2, -0.3, -0.93),
         ];
-        let odd = |d: &DVec3| self.capped.iter().filter(|t| ray_hits(p, *d, t)).count() % 2 == 1;
+        let hits = |d: DVec3| {
+            self.capped.iter().filter(move |t| ray_crossing(p, d, t).is_some_and(|at| at > 0.0))
+        };
+        let odd = |d: &DVec3| hits(*d).count() % 2 == 1;
         directions.iter().filter(|d| odd(d)).count() >= 3
     }
 }
 
-/// Möller-Trumbore: whether the ray from `o` along `d` crosses triangle `t`.
-fn ray_hits(o: DVec3, d: DVec3, t: &[DVec3; 3]) -> bool {
+/// Möller-Trumbore: where the line `o + t d` crosses triangle `t`, as its parameter; `None`
+/// where it misses it or runs parallel to it.
+fn ray_crossing(o: DVec3, d: DVec3, t: &[DVec3; 3]) -> Option<f64> {
     let (e1, e2) = (t[1] - t[0], t[2] - t[0]);
     let p = d.cross(e2);
     let det = e1.dot(p);
     if det.abs() < 1e-12 {
-        return false;
+        return None;
     }
     let s = o - t[0];
     let u = s.dot(p) / det;
     let q = s.cross(e1);
     let v = d.dot(q) / det;
-    u >= 0.0 && v >= 0.0 && u + v <= 1.0 && e2.dot(q) / det > 0.0
+    (u >= 0.0 && v >= 0.0 && u + v <= 1.0).then(|| e2.dot(q) / det)
 }
 
 /// The authors' midline of a GCA surface, `None` where the file is absent; a file that is
@@ -477,20 +481,8 @@ fn the_small_intestines_trunk_covers_its_midline_as_given_and_subdivided_twice()
 fn segment_through_a_face(mesh: &lumen_mesh::Mesh, line: &[DVec3]) -> Option<usize> {
     let faces = triangles(mesh);
     line.windows(2).position(|w| {
-        let d = w[1] - w[0];
-        faces.iter().any(|t| {
-            let (e1, e2) = (t[1] - t[0], t[2] - t[0]);
-            let p = d.cross(e2);
-            let det = e1.dot(p);
-            let s = w[0] - t[0];
-            let (u, q) = (s.dot(p) / det, s.cross(e1));
-            let (v, at) = (d.dot(q) / det, e2.dot(q) / det);
-            det.abs() > 1e-12
-                && u >= 0.0
-                && v >= 0.0
-                && u + v <= 1.0
-                && (1e-9..1.0 - 1e-9).contains(&at)
-        })
+        let crosses = |t| ray_crossing(w[0], w[1] - w[0], t);
+        faces.iter().any(|t| crosses(t).is_some_and(|at| (1e-9..1.0 - 1e-9).contains(&at)))
     })
 }
 
