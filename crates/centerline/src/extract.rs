@@ -257,6 +257,12 @@ fn extract_as_is(
         // The outlet is a far end found on the surface, not an opening.
         tree.open_ends.fill(false);
     }
+    if let (true, None, Some(root)) = (loops.is_empty(), options.inlet, tree.branches.first()) {
+        // Far ends by hops are only about a diameter: the tree's own longest path, where it
+        // is longer by more than the tube's radius there, starts at its ends.
+        let radius = root.section_radii.iter().sum::<f64>() / root.len().max(1) as f64;
+        tree = tree.rooted_at_longest_path(radius);
+    }
     Ok(CenterlineTree { cycles_cut, ..tree })
 }
 

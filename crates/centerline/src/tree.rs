@@ -157,6 +157,113 @@ impl CenterlineTree {
     pub fn point_count(&self) -> usize {
         self.branches.iter().map(Centerline::len).sum()
     }
+
+    /// A tree of one root re-rooted at the end of the longest path between two of its
+    /// branch ends, where that path is longer than any from the root's start by more than
+    /// `margin`; as it was otherwise. Of the path's two ends the one nearer the root's start
+    /// becomes the root, so the tree keeps its direction. The root's start counts as blind.
+    ///
+    /// For a closed surface, whose root starts at a far end found by hops: at a colon's
+    /// caecum the appendix tip and the caecum's pole can lie in one last layer, and which
+    /// the sweep takes follows the triangulation. From the pole the appendix is a branch,
+    /// and the path from its end, along the tree, is the longer.
+    pub(crate) fn rooted_at_longest_path(self, margin: f64) -> CenterlineTree {
+        if self.parents.iter().filter(|p| p.is_none()).count() != 1 {
+            return self;
+        }
+        let reach = self.reach();
+        let mut has_children = vec![false; self.len()];
+        self.parents.iter().flatten().for_each(|&p| has_children[p] = true);
+        let leaves: Vec<usize> = (0..self.len()).filter(|&b| !has_children[b]).collect();
+        let paths: Vec<Vec<usize>> = leaves.iter().map(|&b| self.path_to(b)).collect();
+        let from_root = leaves.iter().map(|&b| reach[b]).fold(0.0, f64::max);
+        let mut best = (from_root + margin, None);
+        for (i, (&x, px)) in leaves.iter().zip(&paths).enumerate() {
+            for (&y, py) in leaves.iter().zip(&paths).skip(i + 1) {
+                // The two paths part at the end of the last branch they share.
+                let shared = px.iter().zip(py).take_while(|(a, b)| a == b).count();
+                let fork = reach[px[shared - 1]];
+                let length = reach[x] + reach[y] - 2.0 * fork;
+                if length > best.0 {
+                    best = (length, Some(if reach[x] <= reach[y] { x } else { y }));
+                }
+            }
+        }
+        match best.1 {
+            Some(leaf) => self.rerooted(leaf),
+            None => self,
+        }
+    }
+
+    /// The tree (of one root) re-rooted at the end of branch `leaf`, which has no children:
+    /// the branches between it and the root run the other way, the rest as they did.
+    fn rerooted(&self, leaf: usize) -> CenterlineTree {
+        // Nodes: the root's start, each junction, each other branch end; a branch joins its
+        // start node to its end node.
+        let n = self.len();
+        let mut start = vec![0; n];
+        let mut end = vec![usize::MAX; n];
+        let mut nodes = 1;
+        for jn in &self.junctions {
+            end[jn.parent] = nodes;
+            jn.children.iter().for_each(|&c| start[c] = nodes);
+            nodes += 1;
+        }
+        for e in end.iter_mut().filter(|e| **e == usize::MAX) {
+            *e = nodes;
+            nodes += 1;
+        }
+        let mut at: Vec<Vec<usize>> = vec![Vec::new(); nodes];
+        for b in 0..n {
+            at[start[b]].push(b);
+            at[end[b]].push(b);
+        }
+        // Breadth first from the new root: each branch leaves the node it is reached from.
+        let mut order: Vec<(usize, bool, Option<usize>)> = Vec::with_capacity(n);
+        let mut seen = vec![false; n];
+        let mut queue = vec![(end[leaf], None)];
+        let mut junctions = Vec::new();
+        let mut next = 0;
+        while next < queue.len() {
+            let (node, via) = queue[next];
+            next += 1;
+            let mut children = Vec::new();
+            for &b in &at[node] {
+                if std::mem::replace(&mut seen[b], true) {
+                    continue;
+                }
+                let forward = start[b] == node;
+                children.push(order.len());
+                queue.push((if forward { end[b] } else { start[b] }, Some(order.len())));
+                order.push((b, forward, via));
+            }
+            if let (Some(parent), false) = (via, children.is_empty()) {
+                let (b, forward, _) = order[parent];
+                let line = &self.branches[b];
+                let point = if forward { line.points.last() } else { line.points.first() };
+                junctions.push(Junction {
+                    point: *point.expect("a branch has points"),
+                    parent,
+                    children,
+                });
+            }
+        }
+        let branches = order
+            .iter()
+            .map(
+                |&(b, forward, _)| {
+                    if forward {
+                        self.branches[b].clone()
+                    } else {
+                        self.branches[b].reversed()
+                    }
+                },
+            )
+            .collect();
+        let parents = order.iter().map(|&(_, _, via)| via).collect();
+        let open_ends = order.iter().map(|&(b, forward, _)| forward && self.ends_open(b)).collect();
+        CenterlineTree { branches, parents, junctions, cycles_cut: self.cycles_cut, open_ends }
+    }
 }
 
 #[cfg(test)]
@@ -207,5 +314,63 @@ mod tests {
             vec![[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [1.0, 2.0, 0.0]]
         );
         assert_eq!(trunks.open_ends, vec![true, false]);
+    }
+
+    #[test]
+    fn a_tree_is_rooted_at_its_longest_paths_end_nearer_its_root() {
+        // A root of 1 to a fork at (1, 0, 0); a child of 4 and one of 3 that forks again at
+        // (1, -3, 0) into children of 1 and 2. From the root's start the longest path is 6;
+        // from the end of the child of 4 to that of 2 it is 9.
+        let tree = CenterlineTree {
+            branches: vec![
+                line(&[[0.0, 0.0, 0.0], [1.0, 0.0, 0.0]]),
+                line(&[[1.0, 0.0, 0.0], [1.0, 2.0, 0.0], [1.0, 4.0, 0.0]]),
+                line(&[[1.0, 0.0, 0.0], [1.0, -3.0, 0.0]]),
+                line(&[[1.0, -3.0, 0.0], [2.0, -3.0, 0.0]]),
+                line(&[[1.0, -3.0, 0.0], [1.0, -5.0, 0.0]]),
+            ],
+            parents: vec![None, Some(0), Some(0), Some(2), Some(2)],
+            junctions: vec![
+                Junction { point: [1.0, 0.0, 0.0], parent: 0, children: vec![1, 2] },
+                Junction { point: [1.0, -3.0, 0.0], parent: 2, children: vec![3, 4] },
+            ],
+            cycles_cut: 2,
+            open_ends: vec![false; 5],
+        };
+        // Not by more than the margin: as it was.
+        assert_eq!(tree.clone().rooted_at_longest_path(3.5), tree);
+
+        let rooted = tree.clone().rooted_at_longest_path(1.0);
+        assert_eq!(rooted.len(), 5);
+        assert_eq!(rooted.cycles_cut, 2);
+        assert!((rooted.length() - tree.length()).abs() < 1e-12);
+        // The child of 4 (its end 5 from the root's start, against 6 for the other end),
+        // run backwards, is the root now.
+        assert_eq!(rooted.parents[0], None);
+        assert_eq!(
+            rooted.branches[0].points,
+            vec![[1.0, 4.0, 0.0], [1.0, 2.0, 0.0], [1.0, 0.0, 0.0]]
+        );
+        assert_eq!(rooted.parents.iter().filter(|p| p.is_none()).count(), 1);
+        for (b, p) in rooted.parents.iter().enumerate() {
+            if let Some(p) = *p {
+                assert!(p < b, "parents first");
+                assert_eq!(rooted.branches[p].points.last(), rooted.branches[b].points.first());
+            }
+        }
+        for jn in &rooted.junctions {
+            assert_eq!(rooted.branches[jn.parent].points.last(), Some(&jn.point));
+            for &c in &jn.children {
+                assert_eq!(rooted.parents[c], Some(jn.parent));
+                assert_eq!(rooted.branches[c].points.first(), Some(&jn.point));
+            }
+        }
+        assert_eq!(rooted.junctions.len(), 2);
+        // The old root's start is a branch end, and the trunk is the longest path.
+        assert!(rooted.branches.iter().any(|b| b.points.last() == Some(&[0.0, 0.0, 0.0])));
+        let trunk = rooted.trunk_centerline().unwrap();
+        assert!((trunk.length() - 9.0).abs() < 1e-12);
+        assert_eq!(trunk.points.first(), Some(&[1.0, 4.0, 0.0]));
+        assert_eq!(trunk.points.last(), Some(&[1.0, -5.0, 0.0]));
     }
 }
