@@ -2,9 +2,11 @@
 # Scores `lumen extract --trunk` on the real intestines of ../shared/data/real against the
 # authors' midlines, with ../shared/tools/midline_coverage.py (each midline point's radius
 # from the surface's own vertices; covered when the centerline passes within half of it), on
-# each surface as given and subdivided K times (4^K the triangles; scored on the original).
+# each surface as given and subdivided K times (4^K the triangles; scored on the original),
+# or, for a level rF, remeshed isotropically at about F times the triangles (remesh.py:
+# another triangulation of the same anatomy; needs pymeshlab).
 #
-#   benches/scripts/real_coverage.sh LUMEN [K...]      (default K: 0 1 2)
+#   benches/scripts/real_coverage.sh LUMEN [K|rF...]      (default: 0 1 2)
 #
 # Prints one line per surface and K: coverage, length over the midline's. Needs numpy, scipy.
 set -euo pipefail
@@ -33,8 +35,13 @@ cases=(
 for k in ${levels[*]}; do
   for c in "${cases[@]}"; do
     read -r name surface midline lo hi <<<"$c"
-    mesh=$surface
-    if [ "$k" != 0 ]; then
+    mesh=$surface label=4^$k
+    if [[ $k == r* ]]; then
+      label=$k
+      python3 "$here/subdivide.py" "$surface" "$work/$name.ply" 0
+      mesh=$work/$name-$k.ply
+      python3 "$here/remesh.py" "$work/$name.ply" "$mesh" "${k#r}" >/dev/null
+    elif [ "$k" != 0 ]; then
       mesh=$work/$name-$k.ply
       python3 "$here/subdivide.py" "$surface" "$mesh" "$k"
     fi
@@ -42,6 +49,6 @@ for k in ${levels[*]}; do
     range=()
     [ -n "${lo:-}" ] && range=(--range "$lo" "$hi")
     python3 "$score" "$surface" "$work/$name.csv" "$midline" "${range[@]}" |
-      python3 -c "import json, sys; d = json.load(sys.stdin); print('%-12s 4^$k  coverage %.3f  length %.3f' % ('$name', d['coverage'], d['length_ratio']))"
+      python3 -c "import json, sys; d = json.load(sys.stdin); print('%-12s $label  coverage %.3f  length %.3f' % ('$name', d['coverage'], d['length_ratio']))"
   done
 done

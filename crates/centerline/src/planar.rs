@@ -37,7 +37,8 @@ const CLEARER: f64 = 1.25;
 /// How far from its ring's centroid, in ring radii, a cut's centroid may lie. Farther, the
 /// cut is of another stretch: the passes walked it away across a tight bend or into the
 /// fused limb of a U-turn, and the ring, the front's own section there, is the better point
-/// (where it is clear of the wall; see `Surface::cut`).
+/// (where it is clear of the wall; see `Surface::cut`). Away from the ends the same holds
+/// from the point the cut was aimed at.
 const RING_REACH: f64 = 0.75;
 /// Within this many ring radii (along the rings' centroids) of a run's end, a boundary loop's
 /// or a fork's, the rings are skewed against the sections (an oblique opening, the pieces of
@@ -139,8 +140,8 @@ pub(crate) fn refine(
     let reach = |k: usize| {
         let nearer = if arc[k] < total - arc[k] { start } else { end };
         match arc[k].min(total - arc[k]) > END_RADII * rings[k].1 {
-            true => Reach { radii: RING_REACH, ring_instead: true },
-            false => Reach { radii: END_REACH, ring_instead: tip(nearer) },
+            true => Reach { radii: RING_REACH, ring_instead: true, of_aim: true },
+            false => Reach { radii: END_REACH, ring_instead: tip(nearer), of_aim: false },
         }
     };
     let mut points: Vec<Option<DVec3>> = stations.iter().map(|&k| Some(rings[k].0)).collect();
@@ -251,8 +252,8 @@ impl Surface<'_> {
     /// The cut of `plane` through the section `section` (whose ring is `ring`): its
     /// centroid, wall-aware, and (in the `last` pass) its radii and wall vertex; `None`
     /// where the cut is lost or implausible. A cut that is plausible but for lying beyond
-    /// `reach` of its ring gives way to the ring's centroid where `reach` allows and that
-    /// centroid is clear of the wall.
+    /// `reach` of its ring (or of the plane's origin, where `reach` says so) gives way to the
+    /// ring's centroid where `reach` allows and that centroid is clear of the wall.
     fn cut(
         &self,
         section: &[VertexId],
@@ -292,7 +293,12 @@ impl Surface<'_> {
         if !sized {
             return None;
         }
-        if centroid.distance(ring.0) >= reach.radii * ring_r {
+        // Away from the ends a cut may not jump from the point it was aimed at (the pass
+        // before's) either: on a tight bend a plane tilted by that pass's points cuts a long
+        // oblique section whose centroid can lie across the bend yet within reach of the
+        // ring, and the next pass's tangents then follow it.
+        let jumped = reach.of_aim && centroid.distance(p) >= reach.radii * ring_r;
+        if centroid.distance(ring.0) >= reach.radii * ring_r || jumped {
             let clear = || {
                 nearest_vertex(mesh, topology, ring.0, [seed])
                     .is_some_and(|(_, d)| d >= RING_CLEARANCE * ring_r)
@@ -464,6 +470,8 @@ struct Reach {
     radii: f64,
     /// Whether the ring's centroid stands in for a cut beyond that.
     ring_instead: bool,
+    /// Whether the cut is also held to that reach of the point it was aimed at.
+    of_aim: bool,
 }
 
 /// Inlet point, the kept stations, outlet point.
@@ -529,5 +537,43 @@ pub(crate) fn loop_section(mesh: &Mesh, lp: &[VertexId]) -> (DVec3, f64, f64) {
             let r = pts.iter().map(|p| p.distance(mean)).sum::<f64>() / pts.len() as f64;
             (mean, r, std::f64::consts::PI * r * r)
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use lumen_mesh::Topology;
+    use lumen_synth::{irregular_helix, HelixParams};
+
+    use super::*;
+    use crate::clustering::end_sections;
+    use crate::sections::sections;
+
+    #[test]
+    fn a_cut_far_from_where_it_was_aimed_gives_way_to_its_ring() {
+        let params = HelixParams { triangles: 20_000, seed: 3, ..HelixParams::default() };
+        let tube = irregular_helix(&params).unwrap();
+        let (mesh, topology) = (&tube.mesh, Topology::build(&tube.mesh).unwrap());
+        let ends = end_sections(mesh, topology.boundary_loops(), false);
+        let s = sections(mesh, &topology, &ends);
+        let k = s.len() / 2;
+        let group = |k: usize| s.as_csr().group(k);
+        let here = ring(mesh, group(k));
+        let t = (ring(mesh, group(k + 4)).0 - ring(mesh, group(k - 4)).0).normalize();
+        let side = t.any_orthonormal_vector();
+        let surface = Surface { mesh, topology: &topology, blocked: &[] };
+        let mid = Reach { radii: RING_REACH, ring_instead: true, of_aim: true };
+        let cut = |offset: f64, reach: Reach| {
+            let plane = Plane { origin: here.0 + side * offset * here.1, normal: t };
+            surface.cut(group(k), here, reach, plane, DVec3::ZERO, true).unwrap()
+        };
+        // Aimed near the axis, or far off it where the aim does not count: the cut's centroid,
+        // near the axis.
+        for c in [cut(0.2, mid), cut(0.85, Reach { of_aim: false, ..mid })] {
+            assert!(c.centroid != here.0 && c.centroid.distance(here.0) < 0.2 * here.1);
+        }
+        // Aimed 0.85 radii off the axis: the centroid is as far from that, and the ring stands
+        // in.
+        assert_eq!(cut(0.85, mid).centroid, here.0);
     }
 }
