@@ -168,7 +168,8 @@ impl CenterlineTree {
     /// the sweep takes follows the triangulation. From the pole the appendix is a branch,
     /// and the path from its end, along the tree, is the longer.
     pub(crate) fn rooted_at_longest_path(self, margin: f64) -> CenterlineTree {
-        if self.parents.iter().filter(|p| p.is_none()).count() != 1 {
+        let roots = self.parents.iter().filter(|p| p.is_none()).count();
+        if roots != 1 || self.branches.iter().any(Centerline::is_empty) {
             return self;
         }
         let reach = self.reach();
@@ -195,8 +196,9 @@ impl CenterlineTree {
         }
     }
 
-    /// The tree (of one root) re-rooted at the end of branch `leaf`, which has no children:
-    /// the branches between it and the root run the other way, the rest as they did.
+    /// The tree (of one root, no branch empty) re-rooted at the end of branch `leaf`, which
+    /// has no children: the branches between it and the root run the other way, the rest as
+    /// they did.
     fn rerooted(&self, leaf: usize) -> CenterlineTree {
         // Nodes: the root's start, each junction, each other branch end; a branch joins its
         // start node to its end node.
@@ -248,18 +250,11 @@ impl CenterlineTree {
                 });
             }
         }
-        let branches = order
-            .iter()
-            .map(
-                |&(b, forward, _)| {
-                    if forward {
-                        self.branches[b].clone()
-                    } else {
-                        self.branches[b].reversed()
-                    }
-                },
-            )
-            .collect();
+        let line = |&(b, forward, _): &(usize, bool, Option<usize>)| match forward {
+            true => self.branches[b].clone(),
+            false => self.branches[b].reversed(),
+        };
+        let branches = order.iter().map(line).collect();
         let parents = order.iter().map(|&(_, _, via)| via).collect();
         let open_ends = order.iter().map(|&(b, forward, _)| forward && self.ends_open(b)).collect();
         CenterlineTree { branches, parents, junctions, cycles_cut: self.cycles_cut, open_ends }
