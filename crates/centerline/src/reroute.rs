@@ -30,8 +30,9 @@ pub(crate) struct Line<'a> {
 /// Reroutes each segment of `line` that passes through a face through the lumen between its
 /// ends, where a path is found; a point both of whose segments pass through the wall (a point
 /// in a pocket or a neighbouring limb, across the wall from the line either side) is dropped
-/// first. `near`: each point's nearest vertex and its distance. Returns whether the line
-/// changed.
+/// first, and so is one between such a segment and an end of the line on the wall (a closed
+/// tube's tip, whose segments are not tested: its own faces meet them there). `near`: each
+/// point's nearest vertex and its distance. Returns whether the line changed.
 pub(crate) fn reroute(
     mesh: &Mesh,
     topology: &Topology,
@@ -40,7 +41,20 @@ pub(crate) fn reroute(
 ) -> bool {
     let mut near = near.to_vec();
     let mut through = through_wall(mesh, topology, &line, &near);
-    let stray: Vec<usize> = through.windows(2).filter(|w| w[1] == w[0] + 1).map(|w| w[1]).collect();
+    let mut stray: Vec<usize> =
+        through.windows(2).filter(|w| w[1] == w[0] + 1).map(|w| w[1]).collect();
+    let n = line.points.len();
+    let on_wall = |end: usize, next: usize| {
+        let length = line.points[end].distance(line.points[next]);
+        near[end].is_some_and(|(_, c)| c <= ON_WALL * length)
+    };
+    if n >= 3 && on_wall(0, 1) && through.first() == Some(&1) {
+        stray.insert(0, 1);
+    }
+    if n >= 3 && on_wall(n - 1, n - 2) && through.last() == Some(&(n - 3)) {
+        stray.push(n - 2);
+    }
+    stray.dedup();
     for &i in stray.iter().rev() {
         line.points.remove(i);
         line.radii.remove(i);
@@ -708,6 +722,35 @@ mod tests {
         let before = whole.points.clone();
         assert!(!rerouted(&tube, &topology, &mut whole));
         assert_eq!(whole.points, before);
+    }
+
+    #[test]
+    fn a_point_across_the_wall_from_the_line_and_beside_its_end_on_the_wall_goes() {
+        // The line ends at a wall vertex (as at a closed tube's tip), and the point before
+        // that end is moved out through the wall: its segment to the end is not tested.
+        let (tube, topology, mut line, _, i) = gapped_line(0.0, true);
+        let mesh = &tube.mesh;
+        let pos = |v: VertexId| DVec3::from(mesh.position(v).map(f64::from));
+        let near = |p: DVec3| nearest_vertex(mesh, &topology, p, line.walls[i].iter().copied());
+        let (w, _) = near(line.points[i + 1]).unwrap();
+        let stray = line.points[i + 1] + (pos(w) - line.points[i + 1]) * 1.3;
+        let (tip, _) = near(line.points[i + 2]).unwrap();
+        for v in [&mut line.points, &mut line.normals] {
+            v.truncate(i + 3);
+        }
+        for v in [&mut line.radii, &mut line.areas] {
+            v.truncate(i + 3);
+        }
+        line.walls.truncate(i + 3);
+        (line.points[i + 1], line.points[i + 2]) = (stray, pos(tip));
+        line.walls[i + 2] = vec![tip];
+        assert!(meets_a_face(&tube, line.points[i], stray));
+        assert!(rerouted(&tube, &topology, &mut line));
+        assert_eq!(line.points.len(), i + 2);
+        assert!(!line.points.contains(&stray));
+        for w in line.points[..i + 1].windows(2) {
+            assert!(!meets_a_face(&tube, w[0], w[1]), "a segment leaves the tube");
+        }
     }
 
     #[test]
