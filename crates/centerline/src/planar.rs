@@ -47,6 +47,12 @@ const RING_REACH: f64 = 0.75;
 /// single vertex, round which the rings are the cap's).
 const END_RADII: f64 = 4.0;
 const END_REACH: f64 = 1.5;
+/// The front's levels from the inlet before its rings stand in for cuts that leave by an
+/// opening: the first copy the inlet's shape, and a notch in it (a face a repair dropped at
+/// the rim) lasts a level or two (a lumen-synth colon with one face in 50 dropped, `messy.rs`:
+/// its rings from the third level are 0.11 r off the clean mesh's line, from the fourth
+/// within 0.1 r).
+const RAGGED_LEVELS: usize = 6;
 /// A ring's centroid replaces a cut only where its nearest wall vertex is at least this many
 /// ring radii away: a ring across a bend or a fork can have its centroid at the wall or
 /// beyond it.
@@ -135,13 +141,27 @@ pub(crate) fn refine(
     }
     let total = arc.last().copied().unwrap_or(0.0);
     let tip = |e: End<'_>| matches!(e, End::Loop(vs) if vs.len() == 1);
+    let opening = |e: End<'_>| matches!(e, End::Loop(vs) if vs.len() > 1);
+    // A cut that leaves the tube by an opening near it gives way to its ring, if that is one
+    // the front made before it came to the outlet (after, its rings wrap round the outlet or
+    // run into a pouch beyond it) and `RAGGED_LEVELS` or more from the inlet.
+    let came_to_outlet = came_to(topology, sections, end);
+    let short_of_outlet =
+        |k: usize| k >= RAGGED_LEVELS && came_to_outlet.is_none_or(|first| k < first);
     // Per ring: how far from it a cut may lie, and whether the ring may stand in for one
     // farther.
     let reach = |k: usize| {
         let nearer = if arc[k] < total - arc[k] { start } else { end };
         match arc[k].min(total - arc[k]) > END_RADII * rings[k].1 {
-            true => Reach { radii: RING_REACH, ring_instead: true, of_aim: true },
-            false => Reach { radii: END_REACH, ring_instead: tip(nearer), of_aim: false },
+            true => {
+                Reach { radii: RING_REACH, ring_instead: true, of_aim: true, ring_if_open: false }
+            }
+            false => Reach {
+                radii: END_REACH,
+                ring_instead: tip(nearer),
+                of_aim: false,
+                ring_if_open: opening(nearer) && short_of_outlet(k),
+            },
         }
     };
     let mut points: Vec<Option<DVec3>> = stations.iter().map(|&k| Some(rings[k].0)).collect();
@@ -240,6 +260,30 @@ fn stations(rings: &[(DVec3, f64)]) -> Vec<usize> {
     stations
 }
 
+/// The first of `sections` (less the last, the loop itself) with a vertex beside `end`'s
+/// loop, found from the last back: where the front came to that opening. After it the
+/// front's rings wrap round the loop, or run into a pouch beyond it. `None` for an end that is
+/// not an opening.
+fn came_to(topology: &Topology, sections: &Sections, end: End<'_>) -> Option<usize> {
+    let End::Loop(vs) = end else { return None };
+    if vs.len() < 2 {
+        return None;
+    }
+    let held: ahash::AHashSet<VertexId> = vs.iter().copied().collect();
+    let csr = sections.as_csr();
+    let beside =
+        |k: usize| csr.group(k).iter().any(|&v| topology.neighbours(v).any(|w| held.contains(&w)));
+    let mut first = None;
+    for k in (0..sections.len().saturating_sub(1)).rev() {
+        match beside(k) {
+            true => first = Some(k),
+            false if first.is_some() => break,
+            false => {}
+        }
+    }
+    first
+}
+
 /// The surface the cuts are made on: a cut crossing an edge of a `blocked` vertex is
 /// dropped (none if it is empty).
 struct Surface<'a> {
@@ -273,8 +317,20 @@ impl Surface<'_> {
         let ring_r = ring.1;
         let max_faces = 64 + 8 * section.len();
         let mut edges = Vec::new();
-        let mut polygon =
-            cut_polygon_edges(mesh, topology, &plane, seed, max_faces, Some(&mut edges))?;
+        // The ring's centroid, for a cut it stands in for, where it is clear of the wall.
+        let ring_cut = || {
+            let clear = nearest_vertex(mesh, topology, ring.0, [seed])
+                .is_some_and(|(_, d)| d >= RING_CLEARANCE * ring_r);
+            let area = std::f64::consts::PI * ring_r * ring_r;
+            let cut = Cut { centroid: ring.0, radius: ring_r, area, wall: Some(seed), pole: None };
+            clear.then_some(cut)
+        };
+        let Some(mut polygon) =
+            cut_polygon_edges(mesh, topology, &plane, seed, max_faces, Some(&mut edges))
+        else {
+            // Lost: near an opening, the plane leaves the tube by it.
+            return if reach.ring_if_open { ring_cut() } else { None };
+        };
         if !blocked.is_empty() && edges.iter().flatten().any(|&v| blocked[v as usize]) {
             return None;
         }
@@ -299,21 +355,7 @@ impl Surface<'_> {
         // ring, and the next pass's tangents then follow it.
         let jumped = reach.of_aim && centroid.distance(p) >= reach.radii * ring_r;
         if centroid.distance(ring.0) >= reach.radii * ring_r || jumped {
-            let clear = || {
-                nearest_vertex(mesh, topology, ring.0, [seed])
-                    .is_some_and(|(_, d)| d >= RING_CLEARANCE * ring_r)
-            };
-            if !(reach.ring_instead && clear()) {
-                return None;
-            }
-            let area = std::f64::consts::PI * ring_r * ring_r;
-            return Some(Cut {
-                centroid: ring.0,
-                radius: ring_r,
-                area,
-                wall: Some(seed),
-                pole: None,
-            });
+            return if reach.ring_instead { ring_cut() } else { None };
         }
         if !last {
             return Some(Cut { centroid, radius: equivalent, area, wall: None, pole: None });
@@ -472,6 +514,9 @@ struct Reach {
     ring_instead: bool,
     /// Whether the cut is also held to that reach of the point it was aimed at.
     of_aim: bool,
+    /// Whether the ring stands in for a cut that is lost (near an opening: the plane leaves
+    /// the tube by it).
+    ring_if_open: bool,
 }
 
 /// Inlet point, the kept stations, outlet point.
@@ -550,6 +595,37 @@ mod tests {
     use crate::sections::sections;
 
     #[test]
+    fn a_cut_lost_by_an_opening_the_front_is_coming_to_gives_way_to_its_ring() {
+        let params = HelixParams { triangles: 20_000, seed: 3, ..HelixParams::default() };
+        let tube = irregular_helix(&params).unwrap();
+        let (mesh, topology) = (&tube.mesh, Topology::build(&tube.mesh).unwrap());
+        let ends = end_sections(mesh, topology.boundary_loops(), false);
+        let s = sections(mesh, &topology, &ends);
+        let group = |k: usize| s.as_csr().group(k);
+        // Where the front comes to the outlet (held back after its last ring): the first
+        // ring beside it, by a plain search.
+        let beside = |k: usize| {
+            group(k).iter().any(|&v| topology.neighbours(v).any(|w| ends.outlet.contains(&w)))
+        };
+        let first = came_to(&topology, &s, End::Loop(&ends.outlet));
+        assert_eq!(first, (0..s.len() - 1).find(|&k| beside(k)));
+        let k = first.unwrap() - 1;
+        let here = ring(mesh, group(k));
+        assert!(here.0.distance(ring(mesh, &ends.outlet).0) < 2.0 * params.radius);
+        // The ring before it, the plane through it turned nearly along the tube: the cut runs
+        // out by the opening.
+        let t = (ring(mesh, group(k + 2)).0 - ring(mesh, group(k - 2)).0).normalize();
+        let plane =
+            Plane { origin: here.0, normal: (t * 0.1 + t.any_orthonormal_vector()).normalize() };
+        let surface = Surface { mesh, topology: &topology, blocked: &[] };
+        let reach =
+            Reach { radii: END_REACH, ring_instead: false, of_aim: false, ring_if_open: true };
+        let cut = |reach: Reach| surface.cut(group(k), here, reach, plane, DVec3::ZERO, true);
+        assert!(cut(Reach { ring_if_open: false, ..reach }).is_none());
+        assert_eq!(cut(reach).unwrap().centroid, here.0);
+    }
+
+    #[test]
     fn a_cut_far_from_where_it_was_aimed_gives_way_to_its_ring() {
         let params = HelixParams { triangles: 20_000, seed: 3, ..HelixParams::default() };
         let tube = irregular_helix(&params).unwrap();
@@ -562,7 +638,8 @@ mod tests {
         let t = (ring(mesh, group(k + 4)).0 - ring(mesh, group(k - 4)).0).normalize();
         let side = t.any_orthonormal_vector();
         let surface = Surface { mesh, topology: &topology, blocked: &[] };
-        let mid = Reach { radii: RING_REACH, ring_instead: true, of_aim: true };
+        let mid =
+            Reach { radii: RING_REACH, ring_instead: true, of_aim: true, ring_if_open: false };
         let cut = |offset: f64, reach: Reach| {
             let plane = Plane { origin: here.0 + side * offset * here.1, normal: t };
             surface.cut(group(k), here, reach, plane, DVec3::ZERO, true).unwrap()

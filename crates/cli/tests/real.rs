@@ -354,6 +354,18 @@ fn the_caecums_trunk_runs_from_its_inlet_to_the_appendix_orifice() {
     }
 }
 
+/// GCA 00060's ascending colon (HF+-ICVc), a short wide bag: most cuts near its two
+/// oblique openings leave the tube by them, and the front passes its outlet (the cut to the
+/// caecum) into a pouch beyond it. Such cuts give way to the front's rings from after its
+/// first levels and before it came to the outlet: 0.804 of the midline was covered before.
+#[test]
+fn the_ascending_colons_trunk_takes_the_rings_where_cuts_leave_by_its_openings() {
+    let Some((mesh, midline)) = large_intestine_segment("HF+-ICVc", 1394..=1551) else { return };
+    let line = trunk_line(&mesh, false);
+    let covered = midline_coverage(&mesh, &midline, &line);
+    assert!(covered >= 0.84, "{covered} of the midline covered");
+}
+
 /// GCA 00090's `organ` intestine (`large` or `small`, 20k triangles) and its authors'
 /// midline; `None` (the test skipped) without `../shared`.
 fn gca00090(organ: &str) -> Option<(lumen_mesh::Mesh, Vec<DVec3>)> {
