@@ -142,11 +142,11 @@ pub(crate) fn refine(
     let total = arc.last().copied().unwrap_or(0.0);
     let tip = |e: End<'_>| matches!(e, End::Loop(vs) if vs.len() == 1);
     let opening = |e: End<'_>| matches!(e, End::Loop(vs) if vs.len() > 1);
-    // A cut that leaves the tube by an opening near it gives way to its ring, if that is one
-    // the front made before it came to the outlet (after, its rings wrap round the outlet or
-    // run into a pouch beyond it) and `RAGGED_LEVELS` or more from the inlet.
+    // A cut lost by an opening near it (the plane leaves the tube by it) gives way to its
+    // ring if the front made that ring `RAGGED_LEVELS` or more from the inlet and before it
+    // came to the outlet (after, its rings wrap round the outlet or run into a pouch beyond).
     let came_to_outlet = came_to(topology, sections, end);
-    let short_of_outlet =
+    let ring_if_lost =
         |k: usize| k >= RAGGED_LEVELS && came_to_outlet.is_none_or(|first| k < first);
     // Per ring: how far from it a cut may lie, and whether the ring may stand in for one
     // farther.
@@ -160,7 +160,7 @@ pub(crate) fn refine(
                 radii: END_REACH,
                 ring_instead: tip(nearer),
                 of_aim: false,
-                ring_if_open: opening(nearer) && short_of_outlet(k),
+                ring_if_open: opening(nearer) && ring_if_lost(k),
             },
         }
     };
