@@ -143,10 +143,11 @@ pub(crate) fn refine(
     let tip = |e: End<'_>| matches!(e, End::Loop(vs) if vs.len() == 1);
     let opening = |e: End<'_>| matches!(e, End::Loop(vs) if vs.len() > 1);
     // A cut lost by an opening near it (the plane leaves the tube by it) gives way to its
-    // ring if the front made that ring `RAGGED_LEVELS` or more from the inlet and before it
-    // came to the outlet (after, its rings wrap round the outlet or run into a pouch beyond).
+    // ring if the front made that ring `RAGGED_LEVELS` or more from the run's start and
+    // before it came to the outlet (after, its rings wrap round the outlet or run into a
+    // pouch beyond).
     let came_to_outlet = came_to(topology, sections, end);
-    let ring_if_lost =
+    let may_stand_in =
         |k: usize| k >= RAGGED_LEVELS && came_to_outlet.is_none_or(|first| k < first);
     // Per ring: how far from it a cut may lie, and whether the ring may stand in for one
     // farther.
@@ -154,13 +155,13 @@ pub(crate) fn refine(
         let nearer = if arc[k] < total - arc[k] { start } else { end };
         match arc[k].min(total - arc[k]) > END_RADII * rings[k].1 {
             true => {
-                Reach { radii: RING_REACH, ring_instead: true, of_aim: true, ring_if_open: false }
+                Reach { radii: RING_REACH, ring_instead: true, of_aim: true, ring_if_lost: false }
             }
             false => Reach {
                 radii: END_REACH,
                 ring_instead: tip(nearer),
                 of_aim: false,
-                ring_if_open: opening(nearer) && ring_if_lost(k),
+                ring_if_lost: opening(nearer) && may_stand_in(k),
             },
         }
     };
@@ -329,7 +330,7 @@ impl Surface<'_> {
             cut_polygon_edges(mesh, topology, &plane, seed, max_faces, Some(&mut edges))
         else {
             // Lost: near an opening, the plane leaves the tube by it.
-            return if reach.ring_if_open { ring_cut() } else { None };
+            return if reach.ring_if_lost { ring_cut() } else { None };
         };
         if !blocked.is_empty() && edges.iter().flatten().any(|&v| blocked[v as usize]) {
             return None;
@@ -516,7 +517,7 @@ struct Reach {
     of_aim: bool,
     /// Whether the ring stands in for a cut that is lost (near an opening: the plane leaves
     /// the tube by it).
-    ring_if_open: bool,
+    ring_if_lost: bool,
 }
 
 /// Inlet point, the kept stations, outlet point.
@@ -591,16 +592,23 @@ mod tests {
     use lumen_synth::{irregular_helix, HelixParams};
 
     use super::*;
-    use crate::clustering::end_sections;
+    use crate::clustering::{end_sections, EndSections};
     use crate::sections::sections;
+
+    /// An irregular helix of 20k triangles, its topology, ends and front.
+    fn helix_front() -> (HelixParams, Mesh, Topology, EndSections, Sections) {
+        let params = HelixParams { triangles: 20_000, seed: 3, ..HelixParams::default() };
+        let mesh = irregular_helix(&params).unwrap().mesh;
+        let topology = Topology::build(&mesh).unwrap();
+        let ends = end_sections(&mesh, topology.boundary_loops(), false);
+        let s = sections(&mesh, &topology, &ends);
+        (params, mesh, topology, ends, s)
+    }
 
     #[test]
     fn a_cut_lost_by_an_opening_the_front_is_coming_to_gives_way_to_its_ring() {
-        let params = HelixParams { triangles: 20_000, seed: 3, ..HelixParams::default() };
-        let tube = irregular_helix(&params).unwrap();
-        let (mesh, topology) = (&tube.mesh, Topology::build(&tube.mesh).unwrap());
-        let ends = end_sections(mesh, topology.boundary_loops(), false);
-        let s = sections(mesh, &topology, &ends);
+        let (params, mesh, topology, ends, s) = helix_front();
+        let mesh = &mesh;
         let group = |k: usize| s.as_csr().group(k);
         // Where the front comes to the outlet (held back after its last ring): the first
         // ring beside it, by a plain search.
@@ -619,19 +627,16 @@ mod tests {
             Plane { origin: here.0, normal: (t * 0.1 + t.any_orthonormal_vector()).normalize() };
         let surface = Surface { mesh, topology: &topology, blocked: &[] };
         let reach =
-            Reach { radii: END_REACH, ring_instead: false, of_aim: false, ring_if_open: true };
+            Reach { radii: END_REACH, ring_instead: false, of_aim: false, ring_if_lost: true };
         let cut = |reach: Reach| surface.cut(group(k), here, reach, plane, DVec3::ZERO, true);
-        assert!(cut(Reach { ring_if_open: false, ..reach }).is_none());
+        assert!(cut(Reach { ring_if_lost: false, ..reach }).is_none());
         assert_eq!(cut(reach).unwrap().centroid, here.0);
     }
 
     #[test]
     fn a_cut_far_from_where_it_was_aimed_gives_way_to_its_ring() {
-        let params = HelixParams { triangles: 20_000, seed: 3, ..HelixParams::default() };
-        let tube = irregular_helix(&params).unwrap();
-        let (mesh, topology) = (&tube.mesh, Topology::build(&tube.mesh).unwrap());
-        let ends = end_sections(mesh, topology.boundary_loops(), false);
-        let s = sections(mesh, &topology, &ends);
+        let (_, mesh, topology, _, s) = helix_front();
+        let mesh = &mesh;
         let k = s.len() / 2;
         let group = |k: usize| s.as_csr().group(k);
         let here = ring(mesh, group(k));
@@ -639,7 +644,7 @@ mod tests {
         let side = t.any_orthonormal_vector();
         let surface = Surface { mesh, topology: &topology, blocked: &[] };
         let mid =
-            Reach { radii: RING_REACH, ring_instead: true, of_aim: true, ring_if_open: false };
+            Reach { radii: RING_REACH, ring_instead: true, of_aim: true, ring_if_lost: false };
         let cut = |offset: f64, reach: Reach| {
             let plane = Plane { origin: here.0 + side * offset * here.1, normal: t };
             surface.cut(group(k), here, reach, plane, DVec3::ZERO, true).unwrap()
