@@ -34,6 +34,18 @@ pub enum VolumeError {
         /// What there is instead.
         present: String,
     },
+    /// Voxels are selected, but none has a surface: no two share a face (each one alone, or
+    /// touching the others at an edge or a corner only), and the surface keeps a voxel only
+    /// with a face neighbour. `lo` and `hi` are the selected voxels' box, as (i, j, k).
+    #[error("{selection}: no two of its voxels (from voxel {lo:?} to {hi:?}) share a face, so it has no surface")]
+    Scattered {
+        /// The selection, as the user gave it.
+        selection: String,
+        /// The least voxel index of the selection along each axis.
+        lo: [usize; 3],
+        /// The largest.
+        hi: [usize; 3],
+    },
     /// A label name that is neither a segment of the file nor a known class name.
     #[error(
         "label `{name}`: not a segment of this file ({segments}) nor a TotalSegmentator class"

@@ -8,9 +8,14 @@
 //! on the level, and with the table's faces decided alike from both sides the surface is a
 //! closed, consistently oriented 2-manifold; and its vertices sit between the
 //! voxel centres where the neighbourhood says, not at edge midpoints, which would leave the
-//! staircase of the voxels in the wall. A level set (`--iso`) is meshed as it is, each
-//! vertex interpolated linearly along its grid edge (kept 1% of the edge from its ends, so
-//! no triangle is degenerate). Outside the grid every voxel is outside, so a label touching
+//! staircase of the voxels in the wall. Where the average puts a voxel on the other side of
+//! 1/2 than the label does (a strand a voxel or two thick, a gap that narrow between two
+//! walls) and a face neighbour is on the voxel's own side, the average is reflected about
+//! 1/2 (27 - n of 27 for n): the label's side, the same margin. The surface then keeps thin
+//! vessels and the gaps between touching loops, as the voxels have them.
+//!
+//! A level set (`--iso`) is meshed as it is, each vertex interpolated linearly along its grid
+//! edge (kept 1% of the edge from its ends, so no triangle is degenerate). Outside the grid every voxel is outside, so a label touching
 //! the border is closed there.
 
 use lumen_mesh::Mesh;
@@ -79,6 +84,9 @@ pub fn surface(volume: &Volume, selection: &Selection) -> Result<Mesh, VolumeErr
         .enumerate()
         .flat_map_iter(|(s, o)| o.triangles.iter().map(move |t| t.map(|k| resolve(s, k))))
         .collect();
+    if triangles.is_empty() {
+        return Err(VolumeError::Scattered { selection: selection.describe(), lo, hi });
+    }
     let positions: Vec<[f32; 3]> =
         outs.into_iter().flat_map(|o| o.positions.into_iter().chain(o.centres)).collect();
     Ok(Mesh::new(positions, triangles)?)
@@ -298,6 +306,9 @@ struct Field<'a> {
 struct Spanned {
     values: Vec<f32>,
     spans: Vec<(usize, usize)>,
+    /// Whether each grid vertex's own voxel is selected (within `spans`; a byte, as the
+    /// planes are fresh memory in each slab).
+    own: Vec<u8>,
 }
 
 /// The union of two ranges (either may be empty).
@@ -370,9 +381,30 @@ impl<'a> Field<'a> {
             }
         }
         let mut values = self.buffer(0.5);
+        let own = |dk: i64| &self.sums.iter().find(|(kk, _)| *kk == k + dk).expect("asked").1.own;
+        let (own, below, above) = (own(0), own(-1), own(1));
         for (y, &(first, end)) in spans.iter().enumerate() {
             for x in y * nx + first.min(end)..y * nx + end {
-                values[x] = 0.5 - total[x] / 27.0;
+                // The voxel's side where the average disagrees (see the module's note), if a
+                // face neighbour shares it: not for a voxel touching the rest at a corner
+                // only, which would be a piece of its own, nor for a hole of one voxel, a
+                // bubble.
+                let inside = own[x] > 0;
+                let mut count = total[x];
+                if inside != (count > 13.5) {
+                    let side = |v: u8| (v > 0) == inside;
+                    let (i, j) = (x % nx, x / nx);
+                    let joined = (i > 0 && side(own[x - 1]))
+                        || (i + 1 < nx && side(own[x + 1]))
+                        || (j > 0 && side(own[x - nx]))
+                        || (j + 1 < ny && side(own[x + nx]))
+                        || side(below[x])
+                        || side(above[x]);
+                    if joined {
+                        count = 27.0 - count;
+                    }
+                }
+                values[x] = 0.5 - count / 27.0;
                 total[x] = 0.0;
             }
         }
@@ -391,6 +423,18 @@ impl<'a> Field<'a> {
         let mut indicator = std::mem::take(&mut self.indicator);
         let mut written = vec![(wx, 0); wy];
         self.samples(k, 1, &mut indicator, &mut written);
+        // The oldest of the three cached planes gives its buffer, cleared where it was set.
+        let mut sums = if self.sums.len() == 3 {
+            let (_, mut old) = self.sums.remove(0);
+            for (y, &(first, end)) in old.spans.iter().enumerate() {
+                old.values[y * nx + first.min(end)..y * nx + end].fill(0.0);
+                old.own[y * nx + first.min(end)..y * nx + end].fill(0);
+            }
+            old
+        } else {
+            let (values, own) = (vec![0.0f32; nx * ny], vec![0u8; nx * ny]);
+            Spanned { values, spans: vec![(nx, 0); ny], own }
+        };
         // Sums along x of each widened row, where its indicator reaches.
         let mut rows = std::mem::take(&mut self.rows);
         let mut row_spans = vec![(nx, 0); wy];
@@ -404,18 +448,16 @@ impl<'a> Field<'a> {
             for x in span.0..span.1 {
                 rows[y * nx + x] = r[x] + r[x + 1] + r[x + 2];
             }
+            // Each grid vertex's own voxel is the middle of its widened row's three.
+            let (a, b) = (first.max(1), end.min(nx + 1));
+            if (1..=ny).contains(&y) && a < b {
+                let own = &mut sums.own[(y - 1) * nx + a - 1..(y - 1) * nx + b - 1];
+                for (o, &v) in own.iter_mut().zip(&r[a..b]) {
+                    *o = u8::from(v > 0.0);
+                }
+            }
             indicator[y * wx + first..y * wx + end].fill(0.0);
         }
-        // The oldest of the three cached planes gives its buffer, cleared where it was set.
-        let mut sums = if self.sums.len() == 3 {
-            let (_, mut old) = self.sums.remove(0);
-            for (y, &(first, end)) in old.spans.iter().enumerate() {
-                old.values[y * nx + first.min(end)..y * nx + end].fill(0.0);
-            }
-            old
-        } else {
-            Spanned { values: vec![0.0f32; nx * ny], spans: vec![(nx, 0); ny] }
-        };
         for y in 0..ny {
             let span = union(union(row_spans[y], row_spans[y + 1]), row_spans[y + 2]);
             for x in span.0..span.1 {

@@ -20,6 +20,9 @@ use VolumeFormat::{MetaImage, Nifti as Nii, Nrrd};
 #[path = "../../../fuzz/fuzz_targets/volume_checks.rs"]
 mod volume_checks;
 
+#[path = "../../../fuzz/fuzz_targets/mask_volume.rs"]
+mod mask_volume;
+
 fn read(bytes: &[u8], format: VolumeFormat) -> Result<Volume, VolumeError> {
     read_volume_bytes(bytes, format, &ReadOptions::default())
 }
@@ -571,5 +574,23 @@ fn fuzz_regressions_replay() {
             replayed += 1;
         }
     }
+    if let Ok(entries) = std::fs::read_dir(root.join("mask")) {
+        for entry in entries {
+            mask_volume::check(&std::fs::read(entry.unwrap().path()).unwrap());
+            replayed += 1;
+        }
+    }
     assert!(replayed >= 1, "no findings under {}", root.display());
+}
+
+/// Found by `cargo fuzz run mask` (`fuzz/regressions/mask/lone_voxel`): one voxel of its
+/// label meshed to no triangles at all, an empty surface written without a word. It is now
+/// refused, naming its box.
+#[test]
+fn a_lone_voxel_is_refused_not_meshed_empty() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fuzz/regressions/mask");
+    let (volume, selection) =
+        mask_volume::volume_from(&std::fs::read(root.join("lone_voxel")).unwrap()).unwrap();
+    let e = lumen_volume::surface(&volume, &selection).unwrap_err();
+    assert!(matches!(e, E::Scattered { lo: [1, 0, 0], hi: [1, 0, 0], .. }), "{e}");
 }

@@ -70,11 +70,11 @@ fn vmtk_level_set_meshes_as_vmtks_surface_and_centerline() {
 /// The GCA intestines voxelized at 1 mm (their inside sampled at the voxel centres): the
 /// centerline tree from the volume runs along the mesh's trunk.
 ///
-/// Not yet as issue 15 asks ("follows"): measured, 90% and 83% of the mesh's trunk lie within
-/// half a radius of the volume's tree, so 75% is a regression bound. The volume's surface has
-/// 20 to 30 times the mesh's triangles, and where loops touch voxels merge their walls (the
-/// small intestine's surface gets 17 handles at 1 mm, 43 at 3 mm): the trunk's dependence on
-/// the triangulation is issue 16's.
+/// Measured, 94% and 97% of the mesh's trunk lie within half a radius of the volume's tree
+/// (92% and 90% before each voxel's side was kept), so 90% is a regression bound. The
+/// volume's surface has 20 to 30 times the mesh's triangles, and where loops touch, voxels
+/// join their walls (the small intestine's surface has 16 handles at 1 mm): the trunk's
+/// dependence on the triangulation is issue 16's.
 #[test]
 fn voxelized_intestines_follow_the_mesh_centerline() {
     for name in ["gca00090_large_intestine_20k.ply", "gca00090_small_intestine_20k.ply"] {
@@ -102,6 +102,6 @@ fn voxelized_intestines_follow_the_mesh_centerline() {
                 near += len;
             }
         }
-        assert!(near / total >= 0.75, "{name}: {} of the mesh's trunk followed", near / total);
+        assert!(near / total >= 0.9, "{name}: {} of the mesh's trunk followed", near / total);
     }
 }

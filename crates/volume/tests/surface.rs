@@ -4,7 +4,7 @@
 use lumen_centerline::{extract, Options};
 use lumen_mesh::{Diagnosis, Mesh, Topology};
 use lumen_synth::{centerline_error, voxelize, ColonParams, HelixParams, LabelVolume, VoxelGrid};
-use lumen_volume::{surface, Frame, Selection, Side, Volume, VoxelData};
+use lumen_volume::{surface, Frame, Selection, Side, Volume, VolumeError, VoxelData};
 
 fn volume(v: LabelVolume) -> Volume {
     Volume {
@@ -102,6 +102,22 @@ fn an_empty_label_names_the_labels_there_are() {
     assert!(text.starts_with("label 7: no voxel selected") && text.ends_with(&holds), "{text}");
 }
 
+/// Voxels that meet only at corners have no surface (each one alone would be a piece, and
+/// no face joins them): an error that says so and where, not an empty mesh.
+#[test]
+fn voxels_meeting_at_corners_only_are_refused_saying_so() {
+    let dims = [6usize, 6, 6];
+    let mut labels = vec![0u8; dims.iter().product()];
+    for (i, j, k) in [(2, 2, 2), (3, 3, 3), (2, 3, 4)] {
+        labels[(k * dims[1] + j) * dims[0] + i] = 1;
+    }
+    let m = [[1.0, 0.0, 0.0, 0.0], [0.0, 1.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0]];
+    let v = volume(LabelVolume { dims, index_to_world: m, labels });
+    let err = surface(&v, &Selection::NonZero).unwrap_err();
+    assert!(matches!(err, VolumeError::Scattered { lo: [2, 2, 2], hi: [3, 3, 4], .. }), "{err}");
+    assert!(err.to_string().contains("share a face"), "{err}");
+}
+
 #[test]
 fn a_level_set_is_meshed_at_its_level() {
     // A signed distance to a sphere of radius 7, negative inside.
@@ -158,7 +174,7 @@ fn voxelized_helix_at_8_voxels_per_radius() {
         ..VoxelGrid::default()
     };
     let err = voxel_tube_error(&truth, &grid);
-    // Measured: 0.23 / 0.47 / 1.43% of r.
+    // Measured: 0.23 / 0.47 / 0.83% of r.
     assert!(err.core.mean <= 0.005 && err.core.p95 <= 0.015 && err.core.max <= 0.03, "{err:?}");
     assert!(err.coverage >= 0.98, "{err:?}");
 }
@@ -172,7 +188,7 @@ fn voxelized_helix_at_4_voxels_per_radius() {
     let grid =
         VoxelGrid { spacing: [1.25, 1.1, 1.2], oblique_degrees: 30.0, ..VoxelGrid::default() };
     let err = voxel_tube_error(&truth, &grid);
-    // Measured: 1.04 / 2.18 / 3.05% of r.
+    // Measured: 0.96 / 2.08 / 2.95% of r.
     assert!(err.core.mean <= 0.015 && err.core.p95 <= 0.04 && err.core.max <= 0.08, "{err:?}");
     assert!(err.coverage >= 0.98, "{err:?}");
 }
@@ -187,8 +203,48 @@ fn voxelized_colon_at_8_voxels_per_radius() {
     let err = voxel_tube_error(&truth, &grid);
     // The accuracy issue's colon limits (mean 1%, p95 3%, max 5% of r), not the volume
     // issue's 0.5 / 1.5 / 3%: the meshed colon itself is at 0.5-0.7% mean, its folds tilting
-    // the cuts' tangent. Measured here: 0.81 / 1.82 / 2.29% (seed 2).
+    // the cuts' tangent. Measured here: 0.71 / 1.78 / 2.45% (seed 2).
     assert!(err.core.mean <= 0.01 && err.core.p95 <= 0.03 && err.core.max <= 0.05, "{err:?}");
+}
+
+/// A vessel a voxel in radius: the average alone puts most of its voxels outside (the helix
+/// came out as 8 pieces); each voxel's own side, kept where a face neighbour shares it,
+/// keeps it one tube. Measured: 16.5 / 28.9 / 34.2% of r, coverage 0.998.
+#[test]
+fn a_vessel_a_voxel_thick_is_one_tube() {
+    let truth =
+        lumen_synth::structured_helix(&HelixParams { triangles: 2_000, ..HelixParams::default() })
+            .unwrap()
+            .truth;
+    let grid =
+        VoxelGrid { spacing: [5.0, 4.4, 4.8], oblique_degrees: 30.0, ..VoxelGrid::default() };
+    let err = voxel_tube_error(&truth, &grid);
+    assert!(err.core.mean <= 0.25 && err.coverage >= 0.98, "{err:?}");
+}
+
+/// Two slabs a voxel apart: the average across the gap is 18 of 27, but the gap's voxels
+/// are outside with outside face neighbours, so the walls stay apart.
+#[test]
+fn a_gap_of_one_voxel_between_two_walls_stays_open() {
+    let dims = [12usize, 12, 12];
+    let mut labels = vec![0u8; dims.iter().product()];
+    for k in 2..10 {
+        for j in 2..10 {
+            for i in (2..5).chain(6..9) {
+                labels[(k * dims[1] + j) * dims[0] + i] = 1;
+            }
+        }
+    }
+    let m = [[1.0, 0.0, 0.0, 0.0], [0.0, 1.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0]];
+    let mesh =
+        surface(&volume(LabelVolume { dims, index_to_world: m, labels }), &Selection::NonZero)
+            .unwrap();
+    let topology = Topology::build(&mesh).unwrap();
+    let d = Diagnosis::of(&mesh, &topology);
+    assert!(d.is_clean(), "{d:?}");
+    assert_eq!(d.components.len(), 2, "{d:?}");
+    assert!(d.components.iter().all(|c| c.handles == 0));
+    assert!(enclosed(&mesh) > 0.0);
 }
 
 /// One mask written as NIfTI, NRRD and MetaImage (each in its own frame) and read back into
@@ -233,9 +289,10 @@ fn one_mask_in_three_formats_gives_one_centerline() {
 }
 
 /// The fast surface against a slow search: one vertex on each grid edge whose ends the
-/// averaged indicator puts on either side of 1/2, over the whole padded box, and on no other
-/// edge (the other vertices are loop centres, inside a cube); labels touching the border,
-/// several runs per row, a plane count that is no multiple of the slab.
+/// averaged indicator (each voxel's own side kept, below) puts on either side of 1/2, over
+/// the whole padded box, and on no other edge (the other vertices are loop centres, inside a
+/// cube); labels touching the border, several runs per row, a plane count that is no
+/// multiple of the slab.
 #[test]
 fn every_crossed_edge_has_its_vertex() {
     let dims = [23usize, 17, 19];
@@ -277,6 +334,15 @@ fn every_crossed_edge_has_its_vertex() {
                 }
             }
         }
+        // The voxel's own side, where a face neighbour shares it, with the average's margin.
+        let own = at(i, j, k) > 0.0;
+        let faces = [(1, 0, 0), (-1, 0, 0), (0, 1, 0), (0, -1, 0), (0, 0, 1), (0, 0, -1)];
+        let joined = faces.iter().any(|&(di, dj, dk)| (at(i + di, j + dj, k + dk) > 0.0) == own);
+        let sum = match (own, joined) {
+            (true, true) => sum.max(27.0 - sum),
+            (false, true) => sum.min(27.0 - sum),
+            _ => sum,
+        };
         0.5 - sum / 27.0
     };
     // Every voxel of the volume and one beyond: the fast code's box is no bigger.
