@@ -87,6 +87,16 @@ def test_hostile_inputs_never_crash_the_interpreter(tmp_path):
     assert out.returncode == 0 and "survived" in out.stdout, out.stderr[-2000:]
 
 
+def test_voxels_meeting_at_corners_only_are_refused_naming_their_box(tmp_path):
+    mask = np.zeros((4, 4, 4), np.uint8)
+    mask[1, 1, 1] = mask[2, 2, 2] = 1
+    header = b"ObjectType = Image\nNDims = 3\nDimSize = 4 4 4\nElementType = MET_UCHAR\n"
+    path = tmp_path / "corners.mha"
+    path.write_bytes(header + b"ElementDataFile = LOCAL\n" + mask.tobytes())
+    with pytest.raises(lumen.MeshError, match=r"from voxel \[1, 1, 1\] to \[2, 2, 2\]\) share a face"):
+        lumen.extract(str(path))
+
+
 def test_importing_lumen_imports_no_mesh_library():
     code = "import sys, lumen; print([m for m in ('trimesh', 'pyvista', 'meshio', 'vtk', 'dask', 'ray') if m in sys.modules])"
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
