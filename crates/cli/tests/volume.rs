@@ -178,6 +178,12 @@ fn bad_volumes_are_exit_code_2_naming_the_problem() {
     let out = lumen(&["extract", s(&mesh), "--label", "1", "-o", s(&csv)]);
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("are for volumes"));
+    // A phantom whose mesh output cannot be written writes no volume either.
+    let phantom = scratch("unwritten.nii.gz");
+    let out = lumen(&["synth", "helix", "--volume", s(&phantom), "-o", s(&csv)]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains("not a mesh format") && !phantom.exists(), "{err}");
 }
 
 #[test]

@@ -4,7 +4,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
 use clap::Subcommand;
-use lumen_io::write_mesh;
+use lumen_io::{write_mesh, Format, MeshEncoding};
 use lumen_synth::{
     binary_tree, capped_helix, closed_colon, colon, hairpin, irregular_helix, structured_helix,
     y_bifurcation, Caps, ColonParams, HairpinParams, HelixParams, SynthError, TreeParams, TreeTube,
@@ -284,7 +284,7 @@ pub fn run(args: Args) -> Result<()> {
                 triangles: h.triangles,
                 seed: h.seed,
             };
-            let tube = generating(first_output(&h.out), h.out.quiet, || {
+            let tube = generating(first_output(&h.out)?, h.out.quiet, || {
                 match (h.irregular, h.closed, h.blind) {
                     (false, ..) => structured_helix(&params),
                     (true, true, _) => capped_helix(&params, Caps::Closed),
@@ -303,7 +303,7 @@ pub fn run(args: Args) -> Result<()> {
                 fold_amplitude: c.fold_amplitude,
                 fold_period: c.fold_period,
             };
-            let tube = generating(first_output(&c.out), c.out.quiet, || {
+            let tube = generating(first_output(&c.out)?, c.out.quiet, || {
                 if c.closed {
                     closed_colon(&params)
                 } else {
@@ -324,7 +324,7 @@ pub fn run(args: Args) -> Result<()> {
                 seed: y.seed,
                 closed: y.closed,
             };
-            let tree = generating(first_output(&y.out), y.out.quiet, || y_bifurcation(&params))?;
+            let tree = generating(first_output(&y.out)?, y.out.quiet, || y_bifurcation(&params))?;
             write_tree(&tree, &y.out)
         }
         Shape::Tree(t) => {
@@ -338,7 +338,7 @@ pub fn run(args: Args) -> Result<()> {
                 seed: t.seed,
                 closed: t.closed,
             };
-            let tree = generating(first_output(&t.out), t.out.quiet, || binary_tree(&params))?;
+            let tree = generating(first_output(&t.out)?, t.out.quiet, || binary_tree(&params))?;
             write_tree(&tree, &t.out)
         }
         Shape::Hairpin(h) => {
@@ -351,7 +351,7 @@ pub fn run(args: Args) -> Result<()> {
                 seed: h.seed,
                 closed: h.closed,
             };
-            let tube = generating(first_output(&h.out), h.out.quiet, || hairpin(&params))?;
+            let tube = generating(first_output(&h.out)?, h.out.quiet, || hairpin(&params))?;
             write(&tube, &h.out)
         }
     }
@@ -367,9 +367,19 @@ fn generating<T>(
     Ok(f()?)
 }
 
-/// The first output named: the mesh, else the volume.
-fn first_output(out: &OutputArgs) -> &Path {
-    out.output.as_deref().or(out.phantom.volume.as_deref()).expect("clap requires one")
+/// The first output named: the mesh, else the volume. The mesh's format is checked here,
+/// before anything is made: the volume (its format checked before it is voxelized) is
+/// written first, and must not be left behind by a mesh that cannot be.
+fn first_output(out: &OutputArgs) -> Result<&Path> {
+    if let Some(path) = &out.output {
+        if Format::from_path(path).and_then(MeshEncoding::for_format).is_none() {
+            let expected = ".ply, .stl, .obj, .vtk or .vtp, each optionally .gz";
+            return Err(
+                BadInput(format!("-o {}: not a mesh format ({expected})", path.display())).into()
+            );
+        }
+    }
+    Ok(out.output.as_deref().or(out.phantom.volume.as_deref()).expect("clap requires one"))
 }
 
 fn write(tube: &Tube, out: &OutputArgs) -> Result<()> {
