@@ -16,6 +16,10 @@ use lumen_volume::{
 
 use crate::timing::{median, ms, peak_rss_kb, Table};
 
+/// The script that times kimimaro, built in: the binary runs it from anywhere (a path from
+/// the build's source tree went stale when this harness moved crates).
+const KIMIMARO: &str = include_str!("../scripts/kimimaro_skeleton.py");
+
 /// The colon fills about 1.5% of the benchmark volume's voxels.
 const FILL: f64 = 0.015;
 
@@ -51,8 +55,6 @@ pub fn run(
     let mut times = vec![Vec::new(); 2];
     let mut kimi: Vec<Duration> = Vec::new();
     let mut kimi_inner: Vec<f64> = Vec::new();
-    let script =
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../benches/scripts/kimimaro_skeleton.py");
     for _ in 0..runs.max(1) {
         for (k, input) in [&gz, &raw].into_iter().enumerate() {
             let start = Instant::now();
@@ -69,7 +71,8 @@ pub fn run(
         }
         if let Some(python) = kimimaro {
             let start = Instant::now();
-            let output = Command::new(python).arg(&script).arg(&gz).arg("1").output()?;
+            let output =
+                Command::new(python).arg("-c").arg(KIMIMARO).arg(&gz).arg("1").output()?;
             if !output.status.success() {
                 return Err(fail(format!(
                     "kimimaro failed: {}",
