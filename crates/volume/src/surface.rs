@@ -15,8 +15,8 @@
 //! vessels and the gaps between touching loops, as the voxels have them.
 //!
 //! A level set (`--iso`) is meshed as it is, each vertex interpolated linearly along its grid
-//! edge (kept 1% of the edge from its ends, so no triangle is degenerate). Outside the grid every voxel is outside, so a label touching
-//! the border is closed there.
+//! edge (kept 1% of the edge from its ends, so no triangle is degenerate). Outside the grid
+//! every voxel is outside, so a label touching the border is closed there.
 
 use lumen_mesh::Mesh;
 use rayon::prelude::*;
