@@ -71,8 +71,7 @@ pub fn run(
         }
         if let Some(python) = kimimaro {
             let start = Instant::now();
-            let output =
-                Command::new(python).arg("-c").arg(KIMIMARO).arg(&gz).arg("1").output()?;
+            let output = Command::new(python).arg("-c").arg(KIMIMARO).arg(&gz).arg("1").output()?;
             if !output.status.success() {
                 return Err(fail(format!(
                     "kimimaro failed: {}",

@@ -2,7 +2,9 @@
 //! that replays its committed findings (`crates/volume/tests/hostile.rs`): any mask (labels,
 //! or float values at a level, on a grid turned, flipped and stretched) gives a surface
 //! `lumen check` finds clean, closed and outward, or an error; smoothing keeps it manifold
-//! and finite; its centerline, if any, stays finite and in its box.
+//! and finite; its centerline, if any, stays finite and in its box. (`enclosed` is the
+//! volume tests' too, which use nothing else of it.)
+#![allow(dead_code)]
 
 use lumen_centerline::{extract_with_topology, Options};
 use lumen_mesh::{Diagnosis, Mesh, Topology};
@@ -35,7 +37,7 @@ pub fn check(data: &[u8]) {
 }
 
 /// Signed volume (positive when the normals point out).
-fn enclosed(mesh: &Mesh) -> f64 {
+pub fn enclosed(mesh: &Mesh) -> f64 {
     mesh.triangles
         .iter()
         .map(|t| {

@@ -6,6 +6,10 @@ use lumen_mesh::{Diagnosis, Mesh, Topology};
 use lumen_synth::{centerline_error, voxelize, ColonParams, HelixParams, LabelVolume, VoxelGrid};
 use lumen_volume::{surface, Frame, Selection, Side, Volume, VolumeError, VoxelData};
 
+#[path = "../../../fuzz/fuzz_targets/mask_volume.rs"]
+mod mask_volume;
+use mask_volume::enclosed;
+
 fn volume(v: LabelVolume) -> Volume {
     Volume {
         dims: v.dims,
@@ -24,19 +28,6 @@ fn assert_clean_sphere_like(mesh: &Mesh) {
     assert!(topology.boundary_loops().is_empty());
     assert_eq!(d.components.len(), 1);
     assert_eq!(d.components[0].handles, 0);
-}
-
-/// Signed volume (positive when the normals point out).
-fn enclosed(mesh: &Mesh) -> f64 {
-    mesh.triangles
-        .iter()
-        .map(|t| {
-            let [a, b, c] = t.map(|v| mesh.positions[v as usize].map(f64::from));
-            (a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0])
-                + a[2] * (b[0] * c[1] - b[1] * c[0]))
-                / 6.0
-        })
-        .sum()
 }
 
 fn ball(dims: [usize; 3], m: [[f64; 4]; 3], centre: [f64; 3], r: f64) -> Volume {
