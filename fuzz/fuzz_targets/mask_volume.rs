@@ -2,12 +2,11 @@
 //! that replays its committed findings (`crates/volume/tests/hostile.rs`): any mask (labels,
 //! or float values at a level, on a grid turned, flipped and stretched) gives a surface
 //! `lumen check` finds clean, closed and outward, or an error; smoothing keeps it manifold
-//! and finite; its centerline, if any, stays finite and in its box. (`enclosed` is the
-//! volume tests' too, which use nothing else of it.)
-#![allow(dead_code)]
+//! and finite; its centerline, if any, stays finite and in its box.
 
 use lumen_centerline::{extract_with_topology, Options};
-use lumen_mesh::{Diagnosis, Mesh, Topology};
+use lumen_mesh::{Diagnosis, Topology};
+use lumen_test_fixtures::enclosed_volume;
 use lumen_volume::{smooth, surface, Frame, Selection, Side, Smoothing, Volume, VoxelData};
 
 /// Builds the volume of `data` and checks its surface and centerline.
@@ -18,7 +17,7 @@ pub fn check(data: &[u8]) {
     let d = Diagnosis::of(&mesh, &topology);
     assert!(d.is_clean(), "{d:?}");
     assert!(topology.boundary_loops().is_empty(), "a surface with an opening");
-    assert!(enclosed(&mesh) > 0.0, "inward normals");
+    assert!(enclosed_volume(&mesh.positions, &mesh.triangles) > 0.0, "inward normals");
     if let Ok(smoothed) = smooth(&mesh, &Smoothing::default()) {
         let t = Topology::build(&smoothed).expect("same faces");
         let d = Diagnosis::of(&smoothed, &t);
@@ -36,26 +35,15 @@ pub fn check(data: &[u8]) {
     }
 }
 
-/// Signed volume (positive when the normals point out).
-pub fn enclosed(mesh: &Mesh) -> f64 {
-    mesh.triangles
-        .iter()
-        .map(|t| {
-            let [a, b, c] = t.map(|v| mesh.positions[v as usize].map(f64::from));
-            (a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0])
-                + a[2] * (b[0] * c[1] - b[1] * c[0]))
-                / 6.0
-        })
-        .sum()
-}
-
 /// A grid of 1 to 8 voxels a side (three bytes), turned, flipped and stretched (nine bytes of
 /// matrix), holding labels 0-3 (two bits a voxel; the label meshed from a byte) or, with the
 /// first byte odd, float values in eighths from -1 to 1 meshed at a level that can equal them.
 pub fn volume_from(data: &[u8]) -> Option<(Volume, Selection)> {
     let (head, rest) = data.split_at_checked(13)?;
     let dims = [0, 1, 2].map(|a| 1 + usize::from(head[1 + a] % 8));
-    // Each axis a column of small integers, skewed but kept independent (det checked).
+    // Each axis a column: a diagonal of 1 to 2.5 and one off-diagonal quarter from -0.75 to
+    // 0.75, so that the determinant (the diagonal's product, at least 1, plus the
+    // off-diagonals' product, at most 0.42 across) is never 0.
     let m = |b: u8| f64::from(b % 7) - 3.0;
     let mut cols = [[0.0; 3]; 3];
     for (a, col) in cols.iter_mut().enumerate() {

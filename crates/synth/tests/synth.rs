@@ -614,13 +614,7 @@ fn check_tree(tree: &TreeTube, requested: usize, loops: usize) {
 
 /// Signed volume enclosed by a closed mesh (positive when it faces outward).
 fn signed_volume(mesh: &Mesh) -> f64 {
-    mesh.triangles
-        .iter()
-        .map(|t| {
-            let [a, b, c] = t.map(|v| pos(mesh, v));
-            dot(a, cross(b, c)) / 6.0
-        })
-        .sum()
+    lumen_test_fixtures::enclosed_volume(&mesh.positions, &mesh.triangles)
 }
 
 /// The angle in degrees between two branches' directions at their start.

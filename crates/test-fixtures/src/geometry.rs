@@ -1,5 +1,20 @@
 //! Slow, obvious geometry for checking surfaces and centerlines in tests: distances to a
-//! triangle surface, and a closed surface's inside sampled on a voxel grid.
+//! triangle surface, the volume it encloses, and a closed surface's inside sampled on a voxel
+//! grid.
+
+/// The signed volume a closed triangle surface encloses: positive when its faces are wound
+/// with their normals out.
+pub fn enclosed_volume(positions: &[[f32; 3]], triangles: &[[u32; 3]]) -> f64 {
+    triangles
+        .iter()
+        .map(|t| {
+            let [a, b, c] = t.map(|v| positions[v as usize].map(f64::from));
+            (a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0])
+                + a[2] * (b[0] * c[1] - b[1] * c[0]))
+                / 6.0
+        })
+        .sum()
+}
 
 /// Distance from `p` to triangle `t` (Ericson, Real-Time Collision Detection, 5.1.5).
 pub fn point_triangle_distance(p: [f64; 3], t: &[[f64; 3]; 3]) -> f64 {

@@ -29,8 +29,8 @@ mod real;
 
 pub use allocation::{largest_allocation, AllocationProbe};
 pub use geometry::{
-    grid_matrix, mean_offset_in_radii, nearest_on, point_triangle_distance, voxelize_surface,
-    SurfaceDistance,
+    enclosed_volume, grid_matrix, mean_offset_in_radii, nearest_on, point_triangle_distance,
+    voxelize_surface, SurfaceDistance,
 };
 pub use midline::{midline, parse_midline};
 pub use real::{real_data_dir, real_data_required, real_file, skip};

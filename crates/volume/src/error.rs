@@ -34,9 +34,10 @@ pub enum VolumeError {
         /// What there is instead.
         present: String,
     },
-    /// Voxels are selected, but none has a surface: no two share a face (each one alone, or
-    /// touching the others at an edge or a corner only), and the surface keeps a voxel only
-    /// with a face neighbour. `lo` and `hi` are the selected voxels' box, as (i, j, k).
+    /// Voxels are selected, but the surface holds nothing: a voxel under 1/2 in its 3 x 3 x 3
+    /// neighbourhood is kept only with a selected face neighbour, and none has one (each is
+    /// alone, or meets the others at edges or corners only). `lo` and `hi` are the selected
+    /// voxels' box, as (i, j, k).
     #[error("{selection}: no two of its voxels (from voxel {lo:?} to {hi:?}) share a face, so it has no surface")]
     Scattered {
         /// The selection, as the user gave it.

@@ -67,6 +67,9 @@ pub fn surface(volume: &Volume, selection: &Selection) -> Result<Mesh, VolumeErr
     if nv > u32::MAX as usize || nt > (u32::MAX / 3) as usize {
         return Err(VolumeError::TooManyVertices { vertices: nv as u64 });
     }
+    if nt == 0 {
+        return Err(VolumeError::Scattered { selection: selection.describe(), lo, hi });
+    }
     let (row, plane) = (8 * n[0] as u64, 8 * (n[0] * n[1]) as u64);
     let resolve = |s: usize, key: u64| -> u32 {
         if key & CENTRE != 0 {
@@ -84,9 +87,6 @@ pub fn surface(volume: &Volume, selection: &Selection) -> Result<Mesh, VolumeErr
         .enumerate()
         .flat_map_iter(|(s, o)| o.triangles.iter().map(move |t| t.map(|k| resolve(s, k))))
         .collect();
-    if triangles.is_empty() {
-        return Err(VolumeError::Scattered { selection: selection.describe(), lo, hi });
-    }
     let positions: Vec<[f32; 3]> =
         outs.into_iter().flat_map(|o| o.positions.into_iter().chain(o.centres)).collect();
     Ok(Mesh::new(positions, triangles)?)
@@ -306,8 +306,8 @@ struct Field<'a> {
 struct Spanned {
     values: Vec<f32>,
     spans: Vec<(usize, usize)>,
-    /// Whether each grid vertex's own voxel is selected (within `spans`; a byte, as the
-    /// planes are fresh memory in each slab).
+    /// Whether each grid vertex's own voxel is selected (within `spans`): u8, not f32, a
+    /// quarter of the fresh pages each slab's planes fault in.
     own: Vec<u8>,
 }
 
@@ -381,8 +381,11 @@ impl<'a> Field<'a> {
             }
         }
         let mut values = self.buffer(0.5);
-        let own = |dk: i64| &self.sums.iter().find(|(kk, _)| *kk == k + dk).expect("asked").1.own;
-        let (own, below, above) = (own(0), own(-1), own(1));
+        let cached_own = |dk: i64| {
+            let cached = self.sums.iter().find(|(kk, _)| *kk == k + dk);
+            &cached.expect("planes k - 1 to k + 1 were just cached").1.own
+        };
+        let (own, below, above) = (cached_own(0), cached_own(-1), cached_own(1));
         for (y, &(first, end)) in spans.iter().enumerate() {
             for x in y * nx + first.min(end)..y * nx + end {
                 // The voxel's side where the average disagrees (see the module's note), if a
@@ -413,7 +416,7 @@ impl<'a> Field<'a> {
     }
 
     /// The indicator of volume plane `k` summed over each grid vertex's 3 x 3 neighbours in
-    /// the plane (cached: three grid planes in a row ask for it).
+    /// the plane, and each vertex's own voxel (cached: three grid planes in a row ask for it).
     fn in_plane_sums(&mut self, k: i64) -> &Spanned {
         if let Some(i) = self.sums.iter().position(|(kk, _)| *kk == k) {
             return &self.sums[i].1;

@@ -4,11 +4,8 @@
 use lumen_centerline::{extract, Options};
 use lumen_mesh::{Diagnosis, Mesh, Topology};
 use lumen_synth::{centerline_error, voxelize, ColonParams, HelixParams, LabelVolume, VoxelGrid};
+use lumen_test_fixtures::enclosed_volume;
 use lumen_volume::{surface, Frame, Selection, Side, Volume, VolumeError, VoxelData};
-
-#[path = "../../../fuzz/fuzz_targets/mask_volume.rs"]
-mod mask_volume;
-use mask_volume::enclosed;
 
 fn volume(v: LabelVolume) -> Volume {
     Volume {
@@ -28,6 +25,11 @@ fn assert_clean_sphere_like(mesh: &Mesh) {
     assert!(topology.boundary_loops().is_empty());
     assert_eq!(d.components.len(), 1);
     assert_eq!(d.components[0].handles, 0);
+}
+
+/// Signed volume (positive when the normals point out).
+fn enclosed(mesh: &Mesh) -> f64 {
+    enclosed_volume(&mesh.positions, &mesh.triangles)
 }
 
 fn ball(dims: [usize; 3], m: [[f64; 4]; 3], centre: [f64; 3], r: f64) -> Volume {
@@ -93,10 +95,10 @@ fn an_empty_label_names_the_labels_there_are() {
     assert!(text.starts_with("label 7: no voxel selected") && text.ends_with(&holds), "{text}");
 }
 
-/// Voxels that meet only at corners have no surface (each one alone would be a piece, and
-/// no face joins them): an error that says so and where, not an empty mesh.
+/// Voxels that meet only at edges and corners have no surface (each one alone would be a
+/// piece, and no face joins them): an error that says so and where, not an empty mesh.
 #[test]
-fn voxels_meeting_at_corners_only_are_refused_saying_so() {
+fn voxels_meeting_at_edges_and_corners_only_are_refused_saying_so() {
     let dims = [6usize, 6, 6];
     let mut labels = vec![0u8; dims.iter().product()];
     for (i, j, k) in [(2, 2, 2), (3, 3, 3), (2, 3, 4)] {

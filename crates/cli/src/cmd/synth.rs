@@ -373,10 +373,12 @@ fn generating<T>(
 fn first_output(out: &OutputArgs) -> Result<&Path> {
     if let Some(path) = &out.output {
         if Format::from_path(path).and_then(MeshEncoding::for_format).is_none() {
-            let expected = ".ply, .stl, .obj, .vtk or .vtp, each optionally .gz";
-            return Err(
-                BadInput(format!("-o {}: not a mesh format ({expected})", path.display())).into()
-            );
+            let written = ".ply, .stl, .obj or .vtp";
+            return Err(BadInput(format!(
+                "-o {}: not a mesh format lumen writes ({written})",
+                path.display()
+            ))
+            .into());
         }
     }
     Ok(out.output.as_deref().or(out.phantom.volume.as_deref()).expect("clap requires one"))
