@@ -24,6 +24,10 @@ const INITIAL: usize = 4 * 1024;
 /// Zeroed and filled a chunk at a time: zeroing costs one pass over the output.
 const CHUNK: usize = 1 << 20;
 
+/// The buffer doubles until the stream has given this fraction (1 / TRUSTED) of its declared
+/// size, then takes the rest at once.
+const TRUSTED: usize = 16;
+
 /// A gzip or zlib stream (told apart by gzip's magic bytes), read in exact amounts.
 pub(crate) struct Inflater<'a> {
     decoder: Decoder<'a>,
@@ -90,7 +94,12 @@ impl<'a> Inflater<'a> {
         let mut out = Vec::with_capacity(first);
         while out.len() < n {
             if out.len() == out.capacity() {
-                let grow = (n - out.len()).min(out.capacity().max(64 * 1024));
+                // Doubling copies and faults in about the whole buffer again; once a stream
+                // has given a 16th of what it declares, it is taken at its word.
+                let grow = match out.len() >= n / TRUSTED {
+                    true => n - out.len(),
+                    false => (n - out.len()).min(out.capacity().max(64 * 1024)),
+                };
                 out.reserve_exact(grow);
             }
             let start = out.len();
