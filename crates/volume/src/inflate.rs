@@ -18,7 +18,8 @@ pub(crate) const DEFLATE_RATIO: u64 = 1032;
 const SLACK: u64 = 1024;
 
 /// The output buffer grows to the declared size as data arrives, from at most this (or four
-/// times the input), so a header that lies about the size costs nothing it did not inflate.
+/// times the input), so a header that lies about the size costs at most `TRUSTED` times what
+/// its stream inflated.
 const INITIAL: usize = 4 * 1024;
 
 /// Zeroed and filled a chunk at a time: zeroing costs one pass over the output.
