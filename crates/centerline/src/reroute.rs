@@ -735,13 +735,7 @@ mod tests {
         let (w, _) = near(line.points[i + 1]).unwrap();
         let stray = line.points[i + 1] + (pos(w) - line.points[i + 1]) * 1.3;
         let (tip, _) = near(line.points[i + 2]).unwrap();
-        for v in [&mut line.points, &mut line.normals] {
-            v.truncate(i + 3);
-        }
-        for v in [&mut line.radii, &mut line.areas] {
-            v.truncate(i + 3);
-        }
-        line.walls.truncate(i + 3);
+        line.split_off(i + 3);
         (line.points[i + 1], line.points[i + 2]) = (stray, pos(tip));
         line.walls[i + 2] = vec![tip];
         assert!(meets_a_face(&tube, line.points[i], stray));

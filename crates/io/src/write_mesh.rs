@@ -43,6 +43,12 @@ impl MeshEncoding {
             Format::Vtk => None,
         }
     }
+
+    /// The encoding [`write_mesh`] uses for `path`, by its extension; `None` where it
+    /// writes none.
+    pub fn for_path(path: &Path) -> Option<Self> {
+        Format::from_path(path).and_then(Self::for_format)
+    }
 }
 
 /// Triangles encoded per write call: big chunks, bounded memory.
@@ -58,9 +64,8 @@ pub fn write_mesh(path: &Path, mesh: &Mesh) -> Result<(), IoError> {
 /// are in, as 3D Slicer does: `SPACE=RAS` in the header's comment (PLY, OBJ, STL), a `SPACE`
 /// field-data string (VTP). [`crate::declared_frame`] reads it back.
 pub fn write_mesh_in_frame(path: &Path, mesh: &Mesh, frame: Option<&str>) -> Result<(), IoError> {
-    let encoding = Format::from_path(path)
-        .and_then(MeshEncoding::for_format)
-        .ok_or_else(|| IoError::UnknownFormat { path: path.into() })?;
+    let encoding =
+        MeshEncoding::for_path(path).ok_or_else(|| IoError::UnknownFormat { path: path.into() })?;
     write_atomic(path, |w| encode(w, encoding, mesh, frame))
 }
 

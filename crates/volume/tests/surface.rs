@@ -27,6 +27,13 @@ fn assert_clean_sphere_like(mesh: &Mesh) {
     assert_eq!(d.components[0].handles, 0);
 }
 
+/// The axis of the default lumen-synth helix (r = 5), the tube the voxelized tests use.
+fn helix_truth() -> lumen_synth::Truth {
+    lumen_synth::structured_helix(&HelixParams { triangles: 2_000, ..HelixParams::default() })
+        .unwrap()
+        .truth
+}
+
 /// Signed volume (positive when the normals point out).
 fn enclosed(mesh: &Mesh) -> f64 {
     enclosed_volume(&mesh.positions, &mesh.triangles)
@@ -156,10 +163,7 @@ fn voxel_tube_error(truth: &lumen_synth::Truth, grid: &VoxelGrid) -> lumen_synth
 
 #[test]
 fn voxelized_helix_at_8_voxels_per_radius() {
-    let truth =
-        lumen_synth::structured_helix(&HelixParams { triangles: 2_000, ..HelixParams::default() })
-            .unwrap()
-            .truth;
+    let truth = helix_truth();
     let grid = VoxelGrid {
         spacing: [0.55, 0.6, 0.625],
         oblique_degrees: 30.0,
@@ -174,10 +178,7 @@ fn voxelized_helix_at_8_voxels_per_radius() {
 
 #[test]
 fn voxelized_helix_at_4_voxels_per_radius() {
-    let truth =
-        lumen_synth::structured_helix(&HelixParams { triangles: 2_000, ..HelixParams::default() })
-            .unwrap()
-            .truth;
+    let truth = helix_truth();
     let grid =
         VoxelGrid { spacing: [1.25, 1.1, 1.2], oblique_degrees: 30.0, ..VoxelGrid::default() };
     let err = voxel_tube_error(&truth, &grid);
@@ -205,10 +206,7 @@ fn voxelized_colon_at_8_voxels_per_radius() {
 /// keeps it one tube. Measured: 16.5 / 28.9 / 34.2% of r, coverage 0.998.
 #[test]
 fn a_vessel_a_voxel_thick_is_one_tube() {
-    let truth =
-        lumen_synth::structured_helix(&HelixParams { triangles: 2_000, ..HelixParams::default() })
-            .unwrap()
-            .truth;
+    let truth = helix_truth();
     let grid =
         VoxelGrid { spacing: [5.0, 4.4, 4.8], oblique_degrees: 30.0, ..VoxelGrid::default() };
     let err = voxel_tube_error(&truth, &grid);
@@ -244,10 +242,7 @@ fn a_gap_of_one_voxel_between_two_walls_stays_open() {
 /// RAS: one centerline, to 1e-6 of its extent (NIfTI's single-precision matrix).
 #[test]
 fn one_mask_in_three_formats_gives_one_centerline() {
-    let truth =
-        lumen_synth::structured_helix(&HelixParams { triangles: 2_000, ..HelixParams::default() })
-            .unwrap()
-            .truth;
+    let truth = helix_truth();
     let grid =
         VoxelGrid { spacing: [0.8, 0.7, 0.9], oblique_degrees: 30.0, ..VoxelGrid::default() };
     let v = volume(voxelize(std::slice::from_ref(&truth), &grid).unwrap());

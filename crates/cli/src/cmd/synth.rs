@@ -4,7 +4,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
 use clap::Subcommand;
-use lumen_io::{write_mesh, Format, MeshEncoding};
+use lumen_io::{write_mesh, MeshEncoding};
 use lumen_synth::{
     binary_tree, capped_helix, closed_colon, colon, hairpin, irregular_helix, structured_helix,
     y_bifurcation, Caps, ColonParams, HairpinParams, HelixParams, SynthError, TreeParams, TreeTube,
@@ -372,7 +372,7 @@ fn generating<T>(
 /// written first, and must not be left behind by a mesh that cannot be.
 fn first_output(out: &OutputArgs) -> Result<&Path> {
     if let Some(path) = &out.output {
-        if Format::from_path(path).and_then(MeshEncoding::for_format).is_none() {
+        if MeshEncoding::for_path(path).is_none() {
             let written = ".ply, .stl, .obj or .vtp";
             return Err(BadInput(format!(
                 "-o {}: not a mesh format lumen writes ({written})",
