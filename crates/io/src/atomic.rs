@@ -7,8 +7,10 @@ use std::sync::atomic::{AtomicU64, Ordering};
 
 use crate::IoError;
 
-/// Large enough that a binary mesh goes out in few system calls.
-const BUFFER: usize = 1 << 20;
+/// Large enough that a system call moves plenty; small enough to be the system allocator's
+/// (the binary's `HugePages` maps and populates buffers from 256 KiB, and most outputs, a
+/// centerline of a few hundred points, would fill a few pages of a 1 MiB one).
+const BUFFER: usize = 64 << 10;
 
 /// Writes `path` by running `write` on a buffered temporary file in the same directory and
 /// renaming it over `path` once complete. On any error the temporary is removed and an
