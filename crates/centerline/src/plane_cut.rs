@@ -192,7 +192,7 @@ pub(crate) fn polygon_centroid(points: &[DVec3], normal: DVec3) -> Option<(DVec3
     let o = points.iter().copied().sum::<DVec3>() / points.len() as f64;
     let (mut area, mut moment, mut perimeter) = (0.0, DVec3::ZERO, 0.0);
     for (i, &p) in points.iter().enumerate() {
-        let q = points[(i + 1) % points.len()];
+        let q = points[next(i, points.len())];
         let a = (p - o).cross(q - o).dot(normal) * 0.5;
         area += a;
         moment += (o + p + q) / 3.0 * a;
@@ -300,16 +300,27 @@ pub(crate) fn polygon_section(points: &[DVec3], normal: DVec3) -> Option<CrossSe
 /// polygon's mean distance from it weighted by length.
 pub(crate) fn radii_about(points: &[DVec3], centroid: DVec3) -> (f64, f64) {
     let (mut nearest_sq, mut length_moment, mut perimeter) = (f64::INFINITY, 0.0, 0.0);
-    let mut dp = points[points.len() - 1].distance(centroid);
-    for (i, &q) in points.iter().enumerate() {
-        let p = points[(i + points.len() - 1) % points.len()];
+    let mut p = points[points.len() - 1];
+    let mut dp = p.distance(centroid);
+    for &q in points {
         let dq = q.distance(centroid);
         nearest_sq = nearest_sq.min(segment_distance_sq(centroid, p, q));
         length_moment += p.distance(q) * 0.5 * (dp + dq);
         perimeter += p.distance(q);
-        dp = dq;
+        (p, dp) = (q, dq);
     }
     (nearest_sq.sqrt(), length_moment / perimeter)
+}
+
+/// The index after `i` round a closed polygon of `len` points: without a division, which in
+/// the loops over a cut's points cost more than the rest of a step.
+#[inline]
+pub(crate) fn next(i: usize, len: usize) -> usize {
+    if i + 1 == len {
+        0
+    } else {
+        i + 1
+    }
 }
 
 pub(crate) fn segment_distance_sq(p: DVec3, a: DVec3, b: DVec3) -> f64 {

@@ -3,7 +3,7 @@
 use glam::DVec3;
 use lumen_mesh::Mesh;
 
-use crate::plane_cut::Plane;
+use crate::plane_cut::{next, Plane};
 
 /// The section through a cut's `points` (each on the mesh edge `edges[i]`) as the tube's
 /// smooth wall bounds it, seen in polar coordinates about `centre`, a point of the plane near
@@ -39,15 +39,25 @@ pub(crate) fn wall_section(
         let s = d.dot(n);
         (d - n * s - bend * (0.5 * s * s)).length()
     };
+    // A vertex's side of the plane and distance from the axis. Each edge of the cut shares a
+    // vertex with the one before, so the last edge's two are kept rather than found again.
+    let at = |v: u32, seen: &[(u32, f64, f64); 2]| match seen.iter().find(|s| s.0 == v) {
+        Some(&(_, side, distance)) => (side, distance),
+        None => {
+            let p = pos(v);
+            (plane.side(p), axis_distance(p))
+        }
+    };
+    let mut seen = [(u32::MAX, 0.0, 0.0); 2];
     // Each point as its unit direction from `centre` in the plane and its wall distance.
     let polar: Vec<(DVec3, f64)> = points
         .iter()
         .zip(edges)
         .map(|(&p, &[a, b])| {
-            let (pa, pb) = (pos(a), pos(b));
-            let (da, db) = (plane.side(pa), plane.side(pb));
+            let ((da, ra), (db, rb)) = (at(a, &seen), at(b, &seen));
+            seen = [(a, da, ra), (b, db, rb)];
             let t = da / (da - db);
-            let rho = (1.0 - t) * axis_distance(pa) + t * axis_distance(pb);
+            let rho = (1.0 - t) * ra + t * rb;
             ((p - centre).normalize_or_zero(), rho)
         })
         .collect();
@@ -93,7 +103,7 @@ fn integrate(polar: &[(DVec3, f64)], n: DVec3) -> Option<(f64, DVec3)> {
     use std::f64::consts::TAU;
     let (mut area, mut moment, mut total, mut turns) = (0.0, DVec3::ZERO, 0.0, [false; 2]);
     for (i, &(u0, r0)) in polar.iter().enumerate() {
-        let (u1, r1) = polar[(i + 1) % polar.len()];
+        let (u1, r1) = polar[next(i, polar.len())];
         let d = angle(u0.cross(u1).dot(n), u0.dot(u1));
         total += d;
         if d != 0.0 {
@@ -116,7 +126,7 @@ fn monotone(polar: &[(DVec3, f64)], n: DVec3) -> Option<Vec<usize>> {
         let (u0, u1) = (polar[a].0, polar[b].0);
         angle(u0.cross(u1).dot(n), u0.dot(u1))
     };
-    let way = (0..polar.len()).map(|i| step(i, (i + 1) % polar.len())).sum::<f64>().signum();
+    let way = (0..polar.len()).map(|i| step(i, next(i, polar.len()))).sum::<f64>().signum();
     let mut kept = vec![0];
     for i in 1..polar.len() {
         if step(*kept.last().expect("not empty"), i) * way > 0.0 {
