@@ -7,38 +7,44 @@
 //! for transparent huge pages (`madvise(MADV_HUGEPAGE)`), a fault maps 2 MiB, but only where
 //! a whole aligned 2 MiB lies inside the mapping. The system allocator places a buffer
 //! anywhere, and once it has freed a big one it serves the next from its heap: a u32 per
-//! vertex of the 1M colon (2.04 MB) never held an aligned 2 MiB, and the 1M extraction
-//! took 8,000 faults. So a buffer of 2 MiB or more is mapped here at a 2 MiB boundary, its
-//! length rounded up to whole huge pages where that wastes little (a 16th of it, or 512
-//! KiB): the 1M extraction takes 450 faults. A buffer from 256 KiB that holds no huge page
-//! is mapped populated (`MADV_POPULATE_WRITE`), one call in place of a fault a page, at
-//! about half the cost. Where the kernel's transparent huge pages are off (`never`) the
-//! advice does nothing, and where it cannot populate the pages fault in as before.
+//! vertex of the 1M colon (2.04 MB) never held an aligned 2 MiB, and the 1M extraction took
+//! 8,000 faults. So every buffer of 256 KiB or more is mapped here at a 2 MiB boundary, its
+//! length rounded up to whole huge pages where that wastes little (the larger of a 16th of
+//! it and 512 KiB), and a mapping of 2 MiB or more is advised huge pages: the 1M extraction
+//! takes about 300 faults. A smaller mapping is populated (`MADV_POPULATE_WRITE`), one call
+//! in place of a fault a page, at about half the cost. Where the kernel's transparent huge
+//! pages are off (`never`) the advice does nothing, and where it cannot populate the pages
+//! fault in as before. Only with 4 KiB pages (x86-64, most arm64 kernels): with larger ones
+//! a huge page is not 2 MiB, and everything is the system allocator's.
 
 use std::alloc::{GlobalAlloc, Layout, System};
 
-/// The system allocator for allocations under 256 KiB; on Linux, bigger ones mapped on
-/// their own at a 2 MiB boundary, on transparent huge pages where they hold one (elsewhere
-/// it is the system allocator). Install it in a binary with
+/// The system allocator for allocations under 256 KiB or aligned to more than 2 MiB; on
+/// Linux with 4 KiB pages, the others mapped on their own at a 2 MiB boundary, on
+/// transparent huge pages where they hold one (elsewhere it is the system allocator).
+/// Install it in a binary with
 /// `#[global_allocator] static A: lumen_mesh::HugePages = lumen_mesh::HugePages;`.
 pub struct HugePages;
 
-/// The size of a huge page on x86-64 and of the common arm64 configuration.
+/// The size of a huge page with 4 KiB pages, on x86-64 and arm64.
 const HUGE: usize = 2 << 20;
+#[cfg_attr(not(target_os = "linux"), allow(dead_code))]
 const PAGE: usize = 4096;
 /// The smallest allocation mapped here: below it a mapping's system calls cost more than
 /// its faults.
 const SMALLEST: usize = 256 << 10;
 
-/// Whether an allocation is mapped here rather than by the system allocator.
+/// Whether an allocation is mapped here rather than by the system allocator (which depends
+/// on its layout alone, so every call for one allocation goes the same way).
 fn mapped(layout: Layout) -> bool {
-    cfg!(target_os = "linux") && layout.size() >= SMALLEST && layout.align() <= HUGE
+    layout.size() >= SMALLEST && layout.align() <= HUGE && map::available()
 }
 
-/// The length of the mapping for `size` bytes: whole huge pages where that adds at most a
-/// 16th of the size or 512 KiB, so that peak memory grows by little, else whole pages. (A
-/// u32 per vertex of the 1M colon is 2.04 MB, 2.6% short of 2 MiB; a u32 per half-edge of
-/// the 150k colon is 1.82 MB.)
+/// The length of the mapping for `size` bytes: whole huge pages where that adds at most the
+/// larger of a 16th of the size and 512 KiB, so that peak memory grows by little, else whole
+/// pages. (A u32 per vertex of the 1M colon is 2.04 MB, 2.6% short of 2 MiB; a u32 per
+/// half-edge of the 150k colon is 1.82 MB.)
+#[cfg_attr(not(target_os = "linux"), allow(dead_code))]
 fn mapping_len(size: usize) -> usize {
     let huge = size.next_multiple_of(HUGE);
     if huge - size <= (size / 16).max(HUGE / 4) {
@@ -50,8 +56,36 @@ fn mapping_len(size: usize) -> usize {
 
 #[cfg(target_os = "linux")]
 mod map {
-    use super::{mapping_len, HUGE};
+    use std::sync::atomic::{AtomicU8, Ordering};
+
+    use super::{mapping_len, HUGE, PAGE};
     use libc::c_void;
+
+    /// Whether the pages are 4 KiB, which the mappings' lengths and 2 MiB huge pages assume
+    /// (asked of the system once).
+    pub fn available() -> bool {
+        static STATE: AtomicU8 = AtomicU8::new(0);
+        match STATE.load(Ordering::Relaxed) {
+            0 => {
+                // SAFETY: sysconf reads a system constant.
+                let ok = unsafe { libc::sysconf(libc::_SC_PAGESIZE) } == PAGE as libc::c_long;
+                STATE.store(if ok { 1 } else { 2 }, Ordering::Relaxed);
+                ok
+            }
+            state => state == 1,
+        }
+    }
+
+    /// Unmaps `len` bytes at `ptr`. It fails only where splitting a mapping would pass the
+    /// system's count of mappings, and then the pages stay mapped: a leak, not an error.
+    ///
+    /// # Safety
+    /// The range is this allocator's, page-aligned, and nothing uses it after.
+    unsafe fn unmap(ptr: usize, len: usize) {
+        // SAFETY: the caller's contract.
+        let failed = unsafe { libc::munmap(ptr as *mut c_void, len) } != 0;
+        debug_assert!(!failed, "munmap of {len} bytes at {ptr:#x} failed");
+    }
 
     /// An unadvised zeroed mapping of `len` bytes (a multiple of the page) at a 2 MiB
     /// boundary, or null.
@@ -69,11 +103,11 @@ mod map {
             let base = base as usize;
             let start = base.next_multiple_of(HUGE);
             if start > base {
-                libc::munmap(base as *mut c_void, start - base);
+                unmap(base, start - base);
             }
             let end = start + len;
             if base + span > end {
-                libc::munmap(end as *mut c_void, base + span - end);
+                unmap(end, base + span - end);
             }
             start as *mut u8
         }
@@ -91,8 +125,9 @@ mod map {
         }
     }
 
-    /// A zeroed mapping for `size` bytes, or null.
-    pub fn alloc(size: usize) -> *mut u8 {
+    /// A zeroed mapping for `size` bytes, or null; `populate` where the caller will fill it
+    /// (not a grown Vec's new capacity, which may never be used).
+    pub fn alloc(size: usize, populate: bool) -> *mut u8 {
         let len = mapping_len(size);
         let ptr = reserve(len);
         if ptr.is_null() {
@@ -101,7 +136,7 @@ mod map {
         if len >= HUGE {
             // SAFETY: just mapped, `len` bytes.
             unsafe { advise_huge(ptr, len) };
-        } else {
+        } else if populate {
             // SAFETY: as above; populating writes zeroes the kernel would have faulted in,
             // and a kernel without it (before 5.14) refuses, leaving them to fault.
             unsafe { libc::madvise(ptr as *mut c_void, len, libc::MADV_POPULATE_WRITE) };
@@ -113,7 +148,7 @@ mod map {
     /// `ptr` came from [`alloc`] or [`realloc`] for `size` bytes.
     pub unsafe fn dealloc(ptr: *mut u8, size: usize) {
         // SAFETY: the caller's contract: the whole mapping.
-        unsafe { libc::munmap(ptr as *mut c_void, mapping_len(size)) };
+        unsafe { unmap(ptr as usize, mapping_len(size)) };
     }
 
     /// The mapping for `old` bytes at `ptr` resized to `new`, or null (the old one kept).
@@ -125,36 +160,47 @@ mod map {
         if new_len <= old_len {
             if new_len < old_len {
                 // SAFETY: the tail of the caller's mapping, past what it keeps.
-                unsafe { libc::munmap(ptr.add(new_len) as *mut c_void, old_len - new_len) };
+                unsafe { unmap(ptr as usize + new_len, old_len - new_len) };
             }
             return ptr;
         }
-        // The pages move to a new aligned mapping rather than being copied (and a Vec's
-        // doubled capacity is not populated: it may never be used).
+        // The pages move to a new aligned mapping rather than being copied.
         let to = reserve(new_len);
         if to.is_null() {
             return to;
         }
         let flags = libc::MREMAP_MAYMOVE | libc::MREMAP_FIXED;
-        // SAFETY: both are this allocator's mappings: the old pages replace the start of
-        // the new one, which is `new_len` long, and the old mapping is gone after; if the
-        // kernel refuses, the bytes are copied and the old mapping freed.
-        unsafe {
-            let moved =
-                libc::mremap(ptr as *mut c_void, old_len, new_len, flags, to as *mut c_void);
-            if moved == libc::MAP_FAILED {
-                std::ptr::copy_nonoverlapping(ptr, to, old);
+        // SAFETY: both are this allocator's mappings: the old pages replace the new one,
+        // which is `new_len` long, and the old mapping is gone after.
+        let moved =
+            unsafe { libc::mremap(ptr as *mut c_void, old_len, new_len, flags, to as *mut c_void) };
+        if moved != libc::MAP_FAILED {
+            // SAFETY: `to` is the mapping now, `new_len` long.
+            unsafe { advise_huge(to, new_len) };
+            return to;
+        }
+        // A failed move may have unmapped `to` already, and another thread may map there
+        // since: it is left alone (at worst a reservation never touched), and the bytes go to
+        // a fresh mapping.
+        let fresh = alloc(new, false);
+        if !fresh.is_null() {
+            // SAFETY: `old` bytes of the old mapping, into a new one of `new` > `old` bytes;
+            // the old one is then freed whole.
+            unsafe {
+                std::ptr::copy_nonoverlapping(ptr, fresh, old);
                 dealloc(ptr, old);
             }
-            advise_huge(to, new_len);
         }
-        to
+        fresh
     }
 }
 
 #[cfg(not(target_os = "linux"))]
 mod map {
-    pub fn alloc(_: usize) -> *mut u8 {
+    pub fn available() -> bool {
+        false
+    }
+    pub fn alloc(_: usize, _: bool) -> *mut u8 {
         unreachable!("mapped only on Linux")
     }
     pub unsafe fn dealloc(_: *mut u8, _: usize) {
@@ -172,7 +218,7 @@ mod map {
 unsafe impl GlobalAlloc for HugePages {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
         if mapped(layout) {
-            return map::alloc(layout.size());
+            return map::alloc(layout.size(), true);
         }
         // SAFETY: the caller's contract, passed on.
         unsafe { System.alloc(layout) }
@@ -180,7 +226,7 @@ unsafe impl GlobalAlloc for HugePages {
 
     unsafe fn alloc_zeroed(&self, layout: Layout) -> *mut u8 {
         if mapped(layout) {
-            return map::alloc(layout.size());
+            return map::alloc(layout.size(), true);
         }
         // SAFETY: the caller's contract, passed on.
         unsafe { System.alloc_zeroed(layout) }
@@ -198,24 +244,25 @@ unsafe impl GlobalAlloc for HugePages {
     unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
         // SAFETY: the caller's contract: the new size with the old alignment is a layout.
         let new_layout = unsafe { Layout::from_size_align_unchecked(new_size, layout.align()) };
-        match (mapped(layout), mapped(new_layout)) {
+        let new = match (mapped(layout), mapped(new_layout)) {
             // SAFETY: both are mapped sizes and the pointer is this allocator's mapping.
-            (true, true) => unsafe { map::realloc(ptr, layout.size(), new_size) },
+            (true, true) => return unsafe { map::realloc(ptr, layout.size(), new_size) },
             // SAFETY: the caller's contract, passed on.
-            (false, false) => unsafe { System.realloc(ptr, layout, new_size) },
-            _ => {
-                // SAFETY: a fresh allocation of the new layout; the bytes both hold are
-                // copied, then the old one is freed with its own layout.
-                unsafe {
-                    let new = self.alloc(new_layout);
-                    if !new.is_null() {
-                        std::ptr::copy_nonoverlapping(ptr, new, layout.size().min(new_size));
-                        self.dealloc(ptr, layout);
-                    }
-                    new
-                }
+            (false, false) => return unsafe { System.realloc(ptr, layout, new_size) },
+            // A Vec grown past 256 KiB: its new capacity is not populated.
+            (false, true) => map::alloc(new_size, false),
+            // SAFETY: a valid layout of non-zero size (it is smaller than a mapped one).
+            (true, false) => unsafe { System.alloc(new_layout) },
+        };
+        if !new.is_null() {
+            // SAFETY: a fresh allocation of the new layout; the bytes both hold are copied,
+            // then the old one is freed with its own layout.
+            unsafe {
+                std::ptr::copy_nonoverlapping(ptr, new, layout.size().min(new_size));
+                self.dealloc(ptr, layout);
             }
         }
+        new
     }
 }
 
@@ -226,27 +273,33 @@ mod tests {
     #[test]
     fn allocates_reads_back_grows_and_shrinks_as_the_system_allocator() {
         let a = HugePages;
+        let align = |p: *mut u8, size: usize| {
+            let mapped = mapped(Layout::from_size_align(size, 64).unwrap());
+            assert!(!p.is_null() && (p as usize).is_multiple_of(if mapped { HUGE } else { 64 }));
+        };
         // Either side of each threshold: the system's, mapped and populated, rounded up to
-        // a huge page, on huge pages with a tail of small ones.
+        // a huge page, on huge pages with a tail of small ones; each grown, shrunk within its
+        // mapping's length and below it, then grown again.
         let sizes = [16, SMALLEST - 1, SMALLEST, HUGE - HUGE / 4, HUGE - 1, HUGE, 3 * HUGE + 5];
         for size in sizes {
-            for new in [2 * size, size / 3 + 1] {
-                let layout = Layout::from_size_align(size, 64).unwrap();
-                // SAFETY: non-zero sizes; each pointer is freed once with its layout.
-                unsafe {
-                    let p = a.alloc_zeroed(layout);
-                    assert!(!p.is_null() && (p as usize).is_multiple_of(64));
-                    if mapped(layout) {
-                        assert!((p as usize).is_multiple_of(HUGE), "{size} bytes at {p:?}");
-                    }
-                    assert!(std::slice::from_raw_parts(p, size).iter().all(|&b| b == 0));
-                    p.write_bytes(7, size);
-                    let q = a.realloc(p, layout, new);
-                    let kept = std::slice::from_raw_parts(q, size.min(new));
+            let layout = Layout::from_size_align(size, 64).unwrap();
+            // SAFETY: non-zero sizes; each pointer is used within its size and freed once,
+            // with its last layout.
+            unsafe {
+                let mut p = a.alloc_zeroed(layout);
+                align(p, size);
+                assert!(std::slice::from_raw_parts(p, size).iter().all(|&b| b == 0));
+                p.write_bytes(7, size);
+                let mut held = size;
+                for new in [2 * size, size - size / 8, size / 3 + 1, 3 * size] {
+                    p = a.realloc(p, Layout::from_size_align(held, 64).unwrap(), new);
+                    align(p, new);
+                    let kept = std::slice::from_raw_parts(p, held.min(new));
                     assert!(kept.iter().all(|&b| b == 7), "{size} bytes to {new}");
-                    q.write_bytes(9, new);
-                    a.dealloc(q, Layout::from_size_align(new, 64).unwrap());
+                    p.write_bytes(7, new);
+                    held = new;
                 }
+                a.dealloc(p, Layout::from_size_align(held, 64).unwrap());
             }
         }
     }
@@ -256,12 +309,16 @@ mod tests {
         // A u32 per vertex of the 1M colon, and per half-edge of the 150k one.
         assert_eq!(mapping_len(510_634 * 4), HUGE);
         assert_eq!(mapping_len(455_343 * 4), HUGE);
+        // 512 KiB short of a huge page is rounded up, a byte more is not.
+        assert_eq!(mapping_len(HUGE - HUGE / 4), HUGE);
+        assert_eq!(mapping_len(HUGE - HUGE / 4 - 1), HUGE - HUGE / 4);
         // Just past whole huge pages another would waste nearly 2 MiB: whole small pages.
         assert_eq!(mapping_len(3 * HUGE + 5), 3 * HUGE + PAGE);
-        assert_eq!(mapping_len(SMALLEST), SMALLEST);
-        for size in [SMALLEST, HUGE - HUGE / 4, HUGE + 1, 100 * HUGE + 1] {
+        let mut last = 0;
+        for size in (SMALLEST..40 * HUGE).step_by(PAGE + 1) {
             let len = mapping_len(size);
-            assert!(len >= size && len - size <= (size / 16).max(HUGE / 4), "{size}");
+            assert!(len >= size && len.is_multiple_of(PAGE) && len >= last, "{size}");
+            last = len;
         }
     }
 }
