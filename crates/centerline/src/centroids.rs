@@ -1,6 +1,7 @@
 //! Section centroids and radii (the paper's section 2.4).
 
 use lumen_mesh::{Mesh, VertexId};
+use rayon::prelude::*;
 
 use crate::centerline::{Centerline, Method};
 use crate::sections::Sections;
@@ -8,15 +9,19 @@ use crate::sections::Sections;
 /// The centroid of each section, `c = (1/n) Σ p_i` coordinate by coordinate (the paper's
 /// equations 6 to 8), and the section's radius: the mean distance of its vertices to `c`.
 pub fn centroid_centerline(mesh: &Mesh, sections: &Sections, method: Method) -> Centerline {
-    let mut points = Vec::with_capacity(sections.len());
-    let mut radii = Vec::with_capacity(sections.len());
-    for section in sections.iter() {
-        let c = centroid(mesh, section);
-        let r = section.iter().map(|&v| distance(position(mesh, v), c)).sum::<f64>()
-            / section.len() as f64;
-        points.push(c);
-        radii.push(r);
-    }
+    // The sections are independent, each a pass over vertices scattered in memory: split
+    // over the threads (each sum still in its section's order).
+    let (points, radii): (Vec<[f64; 3]>, Vec<f64>) = (0..sections.len())
+        .into_par_iter()
+        .with_min_len(64)
+        .map(|k| {
+            let section = sections.as_csr().group(k);
+            let c = centroid(mesh, section);
+            let r = section.iter().map(|&v| distance(position(mesh, v), c)).sum::<f64>()
+                / section.len() as f64;
+            (c, r)
+        })
+        .unzip();
     Centerline::new(points, radii, method)
 }
 
