@@ -312,8 +312,8 @@ pub(crate) fn radii_about(points: &[DVec3], centroid: DVec3) -> (f64, f64) {
     (nearest_sq.sqrt(), length_moment / perimeter)
 }
 
-/// The index after `i` round a closed polygon of `len` points: without a division, which in
-/// the loops over a cut's points cost more than the rest of a step.
+/// The index after `i` round a closed polygon of `len` points, without the integer division
+/// of `(i + 1) % len` in every step of the loops over a cut's points.
 #[inline]
 pub(crate) fn next(i: usize, len: usize) -> usize {
     if i + 1 == len {
