@@ -317,7 +317,9 @@ impl Surface<'_> {
             .min_by(|&a, &b| (pos(a) - p).dot(t).abs().total_cmp(&(pos(b) - p).dot(t).abs()))?;
         let ring_r = ring.1;
         let max_faces = 64 + 8 * section.len();
-        let mut edges = Vec::new();
+        // Room for the cut at once (grown from nothing it was copied a dozen times), but not
+        // for the widest levels' at once: a buffer from 256 KiB would be populated whole.
+        let mut edges = Vec::with_capacity((2 * section.len() + 16).min(4096));
         // The ring's centroid, for a cut it stands in for, where it is clear of the wall.
         let ring_cut = || {
             let clear = nearest_vertex(mesh, topology, ring.0, [seed])

@@ -87,7 +87,10 @@ pub(crate) fn cut_polygon_edges(
     let (mut u, mut v) = (t0[start.corner() as usize], t0[start.next().corner() as usize]);
     let (mut pu, mut pv) = (pos(u), pos(v));
     let (mut du, mut dv) = (plane.side(pu), plane.side(pv));
-    let mut points: Vec<DVec3> = Vec::with_capacity(64);
+    // As many points as the caller made room for edges (a cut crosses about twice as many
+    // faces as its ring has vertices), else a small cut's worth.
+    let room = edges.as_deref().map_or(64, Vec::capacity).max(64);
+    let mut points: Vec<DVec3> = Vec::with_capacity(room);
     points.push(crossing(pu, du, pv, dv));
     if let Some(e) = edges.as_deref_mut() {
         e.push([u, v]);
