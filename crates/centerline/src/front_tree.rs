@@ -83,20 +83,29 @@ pub(crate) fn front_tree(
     };
     let Joins { pos, mut dsu, up } = joins;
     let graph = front.pieces(&mut dsu, pos);
-    let (parent, second_parent) = graph.parents(&up);
     let nodes = graph.len();
-    let cuts = if second_parent.iter().all(|&s| s == NONE) {
-        Vec::new()
-    } else {
-        let width: Vec<f64> =
-            (0..nodes).into_par_iter().map(|d| ring(mesh, graph.pieces.group(d)).1).collect();
-        let cut = narrowest_cuts(&parent, &second_parent, &width);
-        cut.into_iter().map(|d| graph.pieces.group(d as usize).to_vec()).collect()
-    };
-    let (outlet_of, _, _, unreached_outlets) = graph.outlets(topology, outlets, &|_| true);
-    // The mean edge length (a level's step), found once and only where it is asked.
-    let hop = std::cell::OnceCell::new();
-    let hop = || *hop.get_or_init(|| mean_edge_length(mesh, topology, &graph.pieces));
+    // The mean edge length (a level's step) is asked where a stub of the front is to be
+    // pruned, as on most real and irregular meshes: it is found on another thread while this
+    // one links the pieces, which takes about as long (one pass over the front each).
+    let (step, (parent, second_parent, cuts, outlet_of, unreached_outlets)) = rayon::join(
+        || mean_edge_length(mesh, topology, &graph.pieces),
+        || {
+            let (parent, second_parent) = graph.parents(&up);
+            let cuts = if second_parent.iter().all(|&s| s == NONE) {
+                Vec::new()
+            } else {
+                let width: Vec<f64> = (0..nodes)
+                    .into_par_iter()
+                    .map(|d| ring(mesh, graph.pieces.group(d)).1)
+                    .collect();
+                let cut = narrowest_cuts(&parent, &second_parent, &width);
+                cut.into_iter().map(|d| graph.pieces.group(d as usize).to_vec()).collect()
+            };
+            let (outlet_of, _, _, unreached) = graph.outlets(topology, outlets, &|_| true);
+            (parent, second_parent, cuts, outlet_of, unreached)
+        },
+    );
+    let hop = || step;
     let keep = graph.kept(mesh, topology, &parent, &outlet_of, blocked, &hop);
     // A pruned notch may have been the last piece at its outlet: the last kept one ends it.
     let (outlet_of, last_nodes, first_levels, _) =
@@ -325,7 +334,7 @@ impl Pieces {
         }
         // The tube's radius at a piece: its ring's and its ancestors' mean radii averaged
         // over `TUBE_LEVELS` levels, so a partial ring (beside an oblique outlet, at a fork)
-        // does not set it alone. Only asked where the front splits, as is the front's step.
+        // does not set it alone. Only asked where the front splits.
         let tube_radius = |d: u32| {
             let (mut sum, mut count, mut x) = (0.0, 0, d);
             while x != NONE && count < TUBE_LEVELS {
