@@ -278,8 +278,9 @@ mod tests {
             assert!(!p.is_null() && (p as usize).is_multiple_of(if mapped { HUGE } else { 64 }));
         };
         // Either side of each threshold: the system's, mapped and populated, rounded up to
-        // a huge page, on huge pages with a tail of small ones; each grown, shrunk within its
-        // mapping's length and below it, then grown again.
+        // a huge page, on huge pages with a tail of small ones; each grown, shrunk by a little
+        // (within its mapping's length where that is rounded up) and below it, then grown
+        // again.
         let sizes = [16, SMALLEST - 1, SMALLEST, HUGE - HUGE / 4, HUGE - 1, HUGE, 3 * HUGE + 5];
         for size in sizes {
             let layout = Layout::from_size_align(size, 64).unwrap();
@@ -291,7 +292,8 @@ mod tests {
                 assert!(std::slice::from_raw_parts(p, size).iter().all(|&b| b == 0));
                 p.write_bytes(7, size);
                 let mut held = size;
-                for new in [2 * size, size - size / 8, size / 3 + 1, 3 * size] {
+                for new in [2 * size, 2 * size - size / 32, size - size / 8, size / 3 + 1, 3 * size]
+                {
                     p = a.realloc(p, Layout::from_size_align(held, 64).unwrap(), new);
                     align(p, new);
                     let kept = std::slice::from_raw_parts(p, held.min(new));
