@@ -105,8 +105,7 @@ pub(crate) fn front_tree(
             (parent, second_parent, cuts, outlet_of, unreached)
         },
     );
-    let hop = || step;
-    let keep = graph.kept(mesh, topology, &parent, &outlet_of, blocked, &hop);
+    let keep = graph.kept(mesh, topology, &parent, &outlet_of, blocked, step);
     // A pruned notch may have been the last piece at its outlet: the last kept one ends it.
     let (outlet_of, last_nodes, first_levels, _) =
         graph.outlets(topology, outlets, &|d| keep[d as usize]);
@@ -135,7 +134,7 @@ pub(crate) fn front_tree(
         // one, up to 2 tan(θ) radii before (3 radii at 56°), so the outlet's branch may part
         // that much after the front came to it; a split later than that is not the outlet's.
         let long =
-            |j: usize, gap: u32| gap as f64 * hop() > OBLIQUE_RIM_RADII * ring(mesh, outlets[j]).1;
+            |j: usize, gap: u32| gap as f64 * step > OBLIQUE_RIM_RADII * ring(mesh, outlets[j]).1;
         (chains, sides) = side_outlets(chains, &side_nodes, &graph.node_level, &long);
     }
     let (chains, parents, ends) = chains;
@@ -299,7 +298,7 @@ impl Pieces {
     /// Which nodes stay: the root level's, and each child of a kept node that is its only
     /// child, reaches an outlet over `MIN_OUTLET_LEVELS`, or lasts `MIN_LEVELS` levels and
     /// the tube's radius (`CUT_STUB_RADII` radii where it runs into a cut handle), levels
-    /// being `hop` (the mean edge length) apart.
+    /// being `step` (the mean edge length) apart.
     fn kept(
         &self,
         mesh: &Mesh,
@@ -307,7 +306,7 @@ impl Pieces {
         parent: &[u32],
         outlet_of: &[u32],
         blocked: &[bool],
-        hop: &dyn Fn() -> f64,
+        step: f64,
     ) -> Vec<bool> {
         let nodes = self.len();
         // Subtree height and whether it reaches an outlet, children before parents.
@@ -365,7 +364,7 @@ impl Pieces {
                 // The radius is asked last: most such children are a vertex or two of the
                 // front, and a radius averages many rings.
                 let long = || if at_cut[d] { CUT_STUB_RADII } else { 1.0 } * tube_radius(p);
-                height[d] + 1 >= MIN_LEVELS && (height[d] + 1) as f64 * hop() >= long()
+                height[d] + 1 >= MIN_LEVELS && (height[d] + 1) as f64 * step >= long()
             };
         }
         keep

@@ -30,8 +30,8 @@ pub struct HugePages;
 const HUGE: usize = 2 << 20;
 #[cfg_attr(not(target_os = "linux"), allow(dead_code))]
 const PAGE: usize = 4096;
-/// The smallest allocation mapped here: below it a mapping's system calls cost more than
-/// its faults.
+/// The smallest allocation mapped here (each mapping costs up to three system calls; the
+/// many small buffers stay with the system allocator).
 const SMALLEST: usize = 256 << 10;
 
 /// Whether an allocation is mapped here rather than by the system allocator (which depends
@@ -56,7 +56,7 @@ fn mapping_len(size: usize) -> usize {
 
 #[cfg(target_os = "linux")]
 mod map {
-    use std::sync::atomic::{AtomicU8, Ordering};
+    use std::sync::OnceLock;
 
     use super::{mapping_len, HUGE, PAGE};
     use libc::c_void;
@@ -64,16 +64,10 @@ mod map {
     /// Whether the pages are 4 KiB, which the mappings' lengths and 2 MiB huge pages assume
     /// (asked of the system once).
     pub fn available() -> bool {
-        static STATE: AtomicU8 = AtomicU8::new(0);
-        match STATE.load(Ordering::Relaxed) {
-            0 => {
-                // SAFETY: sysconf reads a system constant.
-                let ok = unsafe { libc::sysconf(libc::_SC_PAGESIZE) } == PAGE as libc::c_long;
-                STATE.store(if ok { 1 } else { 2 }, Ordering::Relaxed);
-                ok
-            }
-            state => state == 1,
-        }
+        static FOUR_KIB: OnceLock<bool> = OnceLock::new();
+        // SAFETY: sysconf reads a system constant (and allocates nothing).
+        *FOUR_KIB
+            .get_or_init(|| unsafe { libc::sysconf(libc::_SC_PAGESIZE) } == PAGE as libc::c_long)
     }
 
     /// Unmaps `len` bytes at `ptr`. It fails only where splitting a mapping would pass the
