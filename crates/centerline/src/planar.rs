@@ -9,7 +9,7 @@ use crate::chords::fill_chords;
 use crate::clustering::EndSections;
 use crate::inscribed::nearest_vertex;
 use crate::plane_cut::{
-    cut_polygon_edges, lobe_centre, polygon_centroid, polygon_contains, polygon_pole,
+    cut_polygon_listed, lobe_centre, polygon_centroid, polygon_contains, polygon_pole,
     polygon_section, radii_about, Plane,
 };
 use crate::raw_line::RawLine;
@@ -328,8 +328,10 @@ impl Surface<'_> {
             let cut = Cut { centroid: ring.0, radius: ring_r, area, wall: Some(seed), pole: None };
             clear.then_some(cut)
         };
+        let mut distances = Vec::with_capacity(edges.capacity());
+        let listed = (Some(&mut edges), Some((bend, &mut distances)));
         let Some(mut polygon) =
-            cut_polygon_edges(mesh, topology, &plane, seed, max_faces, Some(&mut edges))
+            cut_polygon_listed(mesh, topology, &plane, seed, max_faces, listed.0, listed.1)
         else {
             // Lost: near an opening, the plane leaves the tube by it.
             return if reach.ring_if_lost { ring_cut() } else { None };
@@ -340,7 +342,7 @@ impl Surface<'_> {
         let (mut centroid, mut area, perimeter) = polygon_centroid(&polygon, t)?;
         // The chords cut inside the wall, unevenly around the section. The wall section is
         // taken about the cut's origin, the last pass's point: the passes re-centre it.
-        if let Some(wall) = wall_section(mesh, &plane, p, bend, &mut polygon, &edges, area) {
+        if let Some(wall) = wall_section(&plane, &mut polygon, &distances, area) {
             (centroid, area) = wall;
         }
         let equivalent = (area / std::f64::consts::PI).sqrt();

@@ -69,7 +69,24 @@ pub(crate) fn cut_polygon_edges(
     plane: &Plane,
     seed: VertexId,
     max_faces: usize,
+    edges: Option<&mut Vec<[u32; 2]>>,
+) -> Option<Vec<DVec3>> {
+    cut_polygon_listed(mesh, topology, plane, seed, max_faces, edges, None)
+}
+
+/// [`cut_polygon_edges`], also listing, when asked with the axis's curvature vector `bend`,
+/// each point's distance from the axis through the plane's origin as the wall section takes
+/// it (see [`wall_section`](crate::wall::wall_section)): interpolated between its edge's two
+/// vertices' distances as the point is between them. The walk has the vertices' positions and
+/// sides at hand, and where it waits on memory that arithmetic is free.
+pub(crate) fn cut_polygon_listed(
+    mesh: &Mesh,
+    topology: &Topology,
+    plane: &Plane,
+    seed: VertexId,
+    max_faces: usize,
     mut edges: Option<&mut Vec<[u32; 2]>>,
+    mut wall: Option<(DVec3, &mut Vec<f64>)>,
 ) -> Option<Vec<DVec3>> {
     let pos = |v: u32| DVec3::from(mesh.positions[v as usize].map(f64::from));
     // A vertex exactly on the plane counts as above it, the same way in every face, so
@@ -77,6 +94,12 @@ pub(crate) fn cut_polygon_edges(
     let above = |v: u32| plane.side(pos(v)) >= 0.0;
     let tri = &mesh.triangles;
     let crossing = |pa: DVec3, da: f64, pb: DVec3, db: f64| pa + (pb - pa) * (da / (da - db));
+    let bend = wall.as_ref().map_or(DVec3::ZERO, |w| w.0);
+    let axis = |p: DVec3| axis_distance(p, plane, bend);
+    let along = |da: f64, ra: f64, db: f64, rb: f64| {
+        let t = da / (da - db);
+        (1.0 - t) * ra + t * rb
+    };
 
     let start = first_crossing(mesh, topology, plane, seed, &above)?;
     // The entry edge u -> v of the current face, with its ends' positions and sides, carried
@@ -87,6 +110,10 @@ pub(crate) fn cut_polygon_edges(
     let (mut u, mut v) = (t0[start.corner() as usize], t0[start.next().corner() as usize]);
     let (mut pu, mut pv) = (pos(u), pos(v));
     let (mut du, mut dv) = (plane.side(pu), plane.side(pv));
+    let (mut ru, mut rv) = match wall {
+        Some(_) => (axis(pu), axis(pv)),
+        None => (0.0, 0.0),
+    };
     // As many points as the caller made room for edges (a cut crosses about twice as many
     // faces as its ring has vertices), else a small cut's worth.
     let room = edges.as_deref().map_or(64, Vec::capacity).max(64);
@@ -94,6 +121,9 @@ pub(crate) fn cut_polygon_edges(
     points.push(crossing(pu, du, pv, dv));
     if let Some(e) = edges.as_deref_mut() {
         e.push([u, v]);
+    }
+    if let Some((_, r)) = wall.as_mut() {
+        r.push(along(du, ru, dv, rv));
     }
     let mut entry = start;
     let mut apex = VertexId::NONE;
@@ -104,12 +134,13 @@ pub(crate) fn cut_polygon_edges(
             let t = tri[entry.face().idx()];
             // Faces that disagree on orientation pair an edge with one running the same way.
             if t[entry.corner() as usize] != u {
-                (u, v, pu, pv, du, dv) = (v, u, pv, pu, dv, du);
+                (u, v, pu, pv, du, dv, ru, rv) = (v, u, pv, pu, dv, du, rv, ru);
             }
             t[(entry.corner() as usize + 2) % 3]
         };
         let pw = pos(w);
         let dw = plane.side(pw);
+        let rw = if wall.is_some() { axis(pw) } else { 0.0 };
         // The plane leaves the face through v -> w, or else through w -> u.
         let through_vw = (dw >= 0.0) == (du >= 0.0);
         let (exit, from, to) =
@@ -132,17 +163,34 @@ pub(crate) fn cut_polygon_edges(
             if let Some(e) = edges.as_deref_mut() {
                 e.push([v, w]);
             }
-            (u, pu, du) = (w, pw, dw);
+            if let Some((_, r)) = wall.as_mut() {
+                r.push(along(dv, rv, dw, rw));
+            }
+            (u, pu, du, ru) = (w, pw, dw, rw);
         } else {
             points.push(crossing(pw, dw, pu, du));
             if let Some(e) = edges.as_deref_mut() {
                 e.push([w, u]);
             }
-            (v, pv, dv) = (w, pw, dw);
+            if let Some((_, r)) = wall.as_mut() {
+                r.push(along(dw, rw, du, ru));
+            }
+            (v, pv, dv, rv) = (w, pw, dw, rw);
         }
         entry = twin;
     }
     Some(points)
+}
+
+/// The distance of `p` from the axis through `plane`'s origin along its normal, bent by
+/// `bend` (the axis's curvature vector): measured from the axis point s²/2 · `bend` aside,
+/// for `p` a distance s off the plane.
+#[inline]
+pub(crate) fn axis_distance(p: DVec3, plane: &Plane, bend: DVec3) -> f64 {
+    let n = plane.normal;
+    let d = p - plane.origin;
+    let s = d.dot(n);
+    (d - n * s - bend * (0.5 * s * s)).length()
 }
 
 /// A half-edge crossing the plane near `seed`: of the seed's own edges, the one crossing
@@ -338,6 +386,50 @@ pub(crate) fn segment_fraction(p: DVec3, a: DVec3, b: DVec3) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_walks_axis_distances_are_its_edges_vertices_interpolated() {
+        use lumen_synth::{irregular_helix, HelixParams};
+        let params = HelixParams { triangles: 20_000, seed: 5, ..HelixParams::default() };
+        let mesh = irregular_helix(&params).unwrap().mesh;
+        let topology = Topology::build(&mesh).unwrap();
+        let pos = |v: u32| DVec3::from(mesh.positions[v as usize].map(f64::from));
+        let mut cuts = 0;
+        for (k, seed) in (0..mesh.vertex_count() as u32).step_by(997).enumerate() {
+            // A plane through a wall vertex, tilted off the tube's cross-section by varying
+            // amounts, and a bend across it.
+            let normal = DVec3::new(1.0, 0.3 * k as f64 % 1.0, 2.0).normalize();
+            let plane = Plane { origin: pos(seed) + normal.any_orthonormal_vector(), normal };
+            let bend = normal.any_orthonormal_vector().cross(normal) * 0.01;
+            let (mut edges, mut distances) = (Vec::new(), Vec::new());
+            let listed = (Some(&mut edges), Some((bend, &mut distances)));
+            let Some(points) = cut_polygon_listed(
+                &mesh,
+                &topology,
+                &plane,
+                VertexId(seed),
+                10_000,
+                listed.0,
+                listed.1,
+            ) else {
+                continue;
+            };
+            cuts += 1;
+            assert_eq!((edges.len(), distances.len()), (points.len(), points.len()));
+            // The reference: each point's edge's two vertices found again.
+            for ((&[a, b], &rho), p) in edges.iter().zip(&distances).zip(&points) {
+                let (da, db) = (plane.side(pos(a)), plane.side(pos(b)));
+                let (ra, rb) =
+                    (axis_distance(pos(a), &plane, bend), axis_distance(pos(b), &plane, bend));
+                let t = da / (da - db);
+                assert_eq!(rho, (1.0 - t) * ra + t * rb);
+                assert_eq!(*p, pos(a) + (pos(b) - pos(a)) * t);
+            }
+            let plain = cut_polygon(&mesh, &topology, &plane, VertexId(seed), 10_000);
+            assert_eq!(plain.as_ref(), Some(&points));
+        }
+        assert!(cuts > 5, "{cuts} cuts closed");
+    }
 
     #[test]
     fn a_crescents_centroid_lies_outside_it_and_its_pole_inside() {

@@ -1,65 +1,40 @@
 //! The smooth wall through a cut's points: where a coarse mesh's chords do not reach.
 
 use glam::DVec3;
-use lumen_mesh::Mesh;
 
 use crate::plane_cut::{next, Plane};
 
-/// The section through a cut's `points` (each on the mesh edge `edges[i]`) as the tube's
-/// smooth wall bounds it, seen in polar coordinates about `centre`, a point of the plane near
-/// the axis.
+/// The section through a cut's `points` as the tube's smooth wall bounds it, seen in polar
+/// coordinates about the plane's origin, a point near the axis; `distances` are the points'
+/// distances from the axis as [`cut_polygon_listed`](crate::plane_cut::cut_polygon_listed)
+/// finds them.
 ///
 /// A cut point lies on an edge, a chord of the wall, and so inside it; the chord's two
 /// vertices lie on the wall. So each point's distance from the axis is interpolated between
 /// its vertices' distances, and between points the distance is taken as linear in the
-/// angle, which a circle about `centre` is and the polygon's own chords again are not.
-/// `bend` is the axis's curvature vector: a vertex a distance s off the plane is measured
-/// from the axis point s²/2 · `bend` aside, without which the outer wall's vertices would
-/// all seem further out on a bend. On the coarsest lumen-synth helices this takes the
-/// error from 0.8% to 0.05% of the radius.
+/// angle, which a circle about the origin is and the polygon's own chords again are not.
+/// The axis bends: a vertex a distance s off the plane is measured from the axis point
+/// s²/2 · `bend` aside (`bend` its curvature vector), without which the outer wall's
+/// vertices would all seem further out on a bend. On the coarsest lumen-synth helices this
+/// takes the error from 0.8% to 0.05% of the radius.
 ///
 /// Returns the area centroid and area, and moves `points` onto the wall; `None` (and
-/// `points` left as they are) when the section is not star-shaped about `centre`, or comes
+/// `points` left as they are) when the section is not star-shaped about the origin, or comes
 /// out far from the chords' (`chord_area`): on a tube the wall adds the chords' segments,
 /// a few percent, so less area, more than 1.5 times it or a centroid outside the moved
 /// points' bounding box means a bend estimate gone wrong.
 pub(crate) fn wall_section(
-    mesh: &Mesh,
     plane: &Plane,
-    centre: DVec3,
-    bend: DVec3,
     points: &mut [DVec3],
-    edges: &[[u32; 2]],
+    distances: &[f64],
     chord_area: f64,
 ) -> Option<(DVec3, f64)> {
-    let n = plane.normal;
-    let pos = |v: u32| DVec3::from(mesh.positions[v as usize].map(f64::from));
-    let axis_distance = |p: DVec3| {
-        let d = p - centre;
-        let s = d.dot(n);
-        (d - n * s - bend * (0.5 * s * s)).length()
-    };
-    // A vertex's side of the plane and distance from the axis. Each edge of the cut shares a
-    // vertex with the one before, so the last edge's two are kept rather than found again.
-    let at = |v: u32, seen: &[(u32, f64, f64); 2]| match seen.iter().find(|s| s.0 == v) {
-        Some(&(_, side, distance)) => (side, distance),
-        None => {
-            let p = pos(v);
-            (plane.side(p), axis_distance(p))
-        }
-    };
-    let mut seen = [(u32::MAX, 0.0, 0.0); 2];
+    let (n, centre) = (plane.normal, plane.origin);
     // Each point as its unit direction from `centre` in the plane and its wall distance.
     let polar: Vec<(DVec3, f64)> = points
         .iter()
-        .zip(edges)
-        .map(|(&p, &[a, b])| {
-            let ((da, ra), (db, rb)) = (at(a, &seen), at(b, &seen));
-            seen = [(a, da, ra), (b, db, rb)];
-            let t = da / (da - db);
-            let rho = (1.0 - t) * ra + t * rb;
-            ((p - centre).normalize_or_zero(), rho)
-        })
+        .zip(distances)
+        .map(|(&p, &rho)| ((p - centre).normalize_or_zero(), rho))
         .collect();
     if polar.len() < 3 {
         return None;
