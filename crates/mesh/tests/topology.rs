@@ -213,6 +213,18 @@ fn out_of_range_index_names_the_face() {
         Mesh { positions: vec![[0.0; 3]; 3].into(), triangles: vec![[0, 1, 2], [0, 1, 7]].into() };
     let err = Topology::build(&mesh).unwrap_err();
     assert_eq!(err, lumen_mesh::MeshError::IndexOutOfRange { face: 1, vertex: 7, vertex_count: 3 });
+    // Many faces, split among the threads: the first bad face is named, whichever thread
+    // read it, and a degenerate face before it changes nothing.
+    let mut triangles = vec![[0, 1, 2]; 10_000];
+    triangles[100] = [0, 0, 2];
+    triangles[9_000] = [9, 1, 2];
+    triangles[7_000] = [0, 1, 8];
+    let mesh = Mesh { positions: vec![[0.0; 3]; 3].into(), triangles: triangles.into() };
+    let err = Topology::build(&mesh).unwrap_err();
+    assert_eq!(
+        err,
+        lumen_mesh::MeshError::IndexOutOfRange { face: 7_000, vertex: 8, vertex_count: 3 }
+    );
 }
 
 #[test]

@@ -12,8 +12,6 @@ mod shared_slots;
 mod twins;
 mod vertex_half_edges;
 
-use rayon::prelude::*;
-
 use crate::{Csr, FaceId, HalfEdgeId, Mesh, MeshError, VertexId};
 
 /// Everything the centerline algorithms need to know about how a mesh is connected.
@@ -38,8 +36,11 @@ impl Topology {
     /// faces with a repeated vertex are reported by [`Topology::degenerate_faces`] and take
     /// no part in the topology.
     pub fn build(mesh: &Mesh) -> Result<Self, MeshError> {
-        let degenerate_faces = check_indices(mesh)?;
-        let vertex_half_edges = vertex_half_edges::vertex_half_edges(mesh)?;
+        // Half-edge ids are 3 * face + corner.
+        if mesh.triangles.len() >= (u32::MAX / 3) as usize {
+            return Err(MeshError::TooLarge { what: "face", count: mesh.triangles.len() });
+        }
+        let (vertex_half_edges, degenerate_faces) = vertex_half_edges::vertex_half_edges(mesh)?;
         let census = twins::census(&vertex_half_edges);
         let boundary_loops =
             boundary_loops::boundary_loops(mesh, &vertex_half_edges, &census.boundary);
@@ -194,26 +195,6 @@ impl Topology {
             + self.interior_half_edges / 2
             + self.non_manifold_edges.len()
     }
-}
-
-/// Checks every index and lists the faces with a repeated vertex.
-fn check_indices(mesh: &Mesh) -> Result<Vec<FaceId>, MeshError> {
-    if mesh.triangles.len() >= (u32::MAX / 3) as usize {
-        return Err(MeshError::TooLarge { what: "face", count: mesh.triangles.len() });
-    }
-    let n = mesh.vertex_count() as u32;
-    if let Some(f) = crate::first_where(&mesh.triangles, |t| t.iter().any(|&v| v >= n)) {
-        let vertex = *mesh.triangles[f].iter().find(|&&v| v >= n).expect("just found");
-        return Err(MeshError::IndexOutOfRange { face: f as u32, vertex, vertex_count: n });
-    }
-    Ok(mesh
-        .triangles
-        .par_iter()
-        .enumerate()
-        .with_min_len(1 << 16)
-        .filter(|(_, t)| vertex_half_edges::is_degenerate(t))
-        .map(|(f, _)| FaceId(f as u32))
-        .collect())
 }
 
 /// A hint to load the cache line holding `p`; no-op off x86-64. Never faults, whatever `p`.

@@ -5,7 +5,7 @@ use std::sync::atomic::{AtomicU32, Ordering};
 use rayon::prelude::*;
 
 use super::shared_slots::SharedSlots;
-use crate::{HalfEdgeId, Mesh, MeshError, VertexId};
+use crate::{FaceId, HalfEdgeId, Mesh, MeshError, VertexId};
 
 /// The half-edges leaving each vertex, with the face's two other corners: the vertex each
 /// points to and the vertex before (the origin of the face's half-edge coming in). A
@@ -77,34 +77,61 @@ impl VertexRuns {
 /// Faces borrowed from the caller ([`Mesh::with_borrowed`]) are read twice, and another thread
 /// could write them in between: there each write is checked against its chunk's range and
 /// the ranges checked full, so a change is an error, never a write out of place.
-pub(crate) fn vertex_half_edges(mesh: &Mesh) -> Result<VertexRuns, MeshError> {
+///
+/// The pass that counts the corners also checks them, as it reads every index anyway: the
+/// first face with an index out of range is an error ([`MeshError::IndexOutOfRange`]), and
+/// the degenerate faces are returned, ascending.
+pub(crate) fn vertex_half_edges(mesh: &Mesh) -> Result<(VertexRuns, Vec<FaceId>), MeshError> {
     match mesh.triangles.is_borrowed() {
         true => build::<true>(mesh),
         false => build::<false>(mesh),
     }
 }
 
-fn build<const CHECKED: bool>(mesh: &Mesh) -> Result<VertexRuns, MeshError> {
+/// One chunk's count of corners per vertex, its degenerate faces, and its first face with an
+/// index out of range (with that index).
+struct Counted {
+    count: Vec<u32>,
+    degenerate: Vec<FaceId>,
+    out_of_range: Option<(u32, u32)>,
+}
+
+fn build<const CHECKED: bool>(mesh: &Mesh) -> Result<(VertexRuns, Vec<FaceId>), MeshError> {
     let n = mesh.vertex_count();
     let tri = &mesh.triangles;
     let chunks = rayon::current_num_threads().clamp(1, 8);
     let chunk_len = tri.len().div_ceil(chunks).max(1);
 
-    let mut cursors: Vec<Vec<u32>> = tri
+    let counted: Vec<Counted> = tri
         .par_chunks(chunk_len)
-        .map(|part| {
+        .enumerate()
+        .map(|(k, part)| {
+            let first_face = k * chunk_len;
             let mut count = vec![0u32; n];
-            for t in part.iter().filter(|t| !is_degenerate(t)) {
-                for &v in t {
-                    // Borrowed faces checked in range can be written out of it since.
-                    if let Some(c) = count.get_mut(v as usize) {
-                        *c += 1;
-                    }
+            let mut degenerate = Vec::new();
+            for (i, &t) in part.iter().enumerate() {
+                // Read once: borrowed faces can change under another thread's writes.
+                let f = (first_face + i) as u32;
+                if let Some(&v) = t.iter().find(|&&v| v as usize >= n) {
+                    return Counted { count, degenerate, out_of_range: Some((f, v)) };
+                }
+                if is_degenerate(&t) {
+                    degenerate.push(FaceId(f));
+                    continue;
+                }
+                for v in t {
+                    count[v as usize] += 1;
                 }
             }
-            count
+            Counted { count, degenerate, out_of_range: None }
         })
         .collect();
+    if let Some((face, vertex)) = counted.iter().find_map(|c| c.out_of_range) {
+        return Err(MeshError::IndexOutOfRange { face, vertex, vertex_count: n as u32 });
+    }
+    let degenerate: Vec<FaceId> =
+        counted.iter().flat_map(|c| c.degenerate.iter().copied()).collect();
+    let mut cursors: Vec<Vec<u32>> = counted.into_iter().map(|c| c.count).collect();
 
     // Turn the per-chunk counts into per-chunk write cursors and the shared offsets.
     let mut offsets = Vec::with_capacity(n + 1);
@@ -183,7 +210,7 @@ fn build<const CHECKED: bool>(mesh: &Mesh) -> Result<VertexRuns, MeshError> {
         prevs.set_len(total);
         half_edges.set_len(total);
     }
-    Ok(VertexRuns { offsets, targets, prevs, half_edges })
+    Ok((VertexRuns { offsets, targets, prevs, half_edges }, degenerate))
 }
 
 /// A vertex whose range some chunk did not fill (its cursor short of the range's end).
