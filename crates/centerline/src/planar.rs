@@ -329,9 +329,9 @@ impl Surface<'_> {
             clear.then_some(cut)
         };
         let mut distances = Vec::with_capacity(edges.capacity());
-        let listed = (Some(&mut edges), Some((bend, &mut distances)));
+        let wall = Some((bend, &mut distances));
         let Some(mut polygon) =
-            cut_polygon_listed(mesh, topology, &plane, seed, max_faces, listed.0, listed.1)
+            cut_polygon_listed(mesh, topology, &plane, seed, max_faces, Some(&mut edges), wall)
         else {
             // Lost: near an opening, the plane leaves the tube by it.
             return if reach.ring_if_lost { ring_cut() } else { None };

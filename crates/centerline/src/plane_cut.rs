@@ -391,7 +391,11 @@ mod tests {
     fn the_walks_axis_distances_are_its_edges_vertices_interpolated() {
         use lumen_synth::{irregular_helix, HelixParams};
         let params = HelixParams { triangles: 20_000, seed: 5, ..HelixParams::default() };
-        let mesh = irregular_helix(&params).unwrap().mesh;
+        let mut mesh = irregular_helix(&params).unwrap().mesh;
+        // Every seventh face the other way round: the walk swaps its carried ends there.
+        for t in mesh.triangles.iter_mut().step_by(7) {
+            t.swap(1, 2);
+        }
         let topology = Topology::build(&mesh).unwrap();
         let pos = |v: u32| DVec3::from(mesh.positions[v as usize].map(f64::from));
         let mut cuts = 0;
@@ -402,16 +406,11 @@ mod tests {
             let plane = Plane { origin: pos(seed) + normal.any_orthonormal_vector(), normal };
             let bend = normal.any_orthonormal_vector().cross(normal) * 0.01;
             let (mut edges, mut distances) = (Vec::new(), Vec::new());
-            let listed = (Some(&mut edges), Some((bend, &mut distances)));
-            let Some(points) = cut_polygon_listed(
-                &mesh,
-                &topology,
-                &plane,
-                VertexId(seed),
-                10_000,
-                listed.0,
-                listed.1,
-            ) else {
+            let wall = Some((bend, &mut distances));
+            let seed = VertexId(seed);
+            let cut =
+                cut_polygon_listed(&mesh, &topology, &plane, seed, 10_000, Some(&mut edges), wall);
+            let Some(points) = cut else {
                 continue;
             };
             cuts += 1;
@@ -425,7 +424,7 @@ mod tests {
                 assert_eq!(rho, (1.0 - t) * ra + t * rb);
                 assert_eq!(*p, pos(a) + (pos(b) - pos(a)) * t);
             }
-            let plain = cut_polygon(&mesh, &topology, &plane, VertexId(seed), 10_000);
+            let plain = cut_polygon(&mesh, &topology, &plane, seed, 10_000);
             assert_eq!(plain.as_ref(), Some(&points));
         }
         assert!(cuts > 5, "{cuts} cuts closed");

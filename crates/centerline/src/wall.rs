@@ -14,8 +14,8 @@ use crate::plane_cut::{next, Plane};
 /// its vertices' distances, and between points the distance is taken as linear in the
 /// angle, which a circle about the origin is and the polygon's own chords again are not.
 /// The axis bends: a vertex a distance s off the plane is measured from the axis point
-/// s²/2 · `bend` aside (`bend` its curvature vector), without which the outer wall's
-/// vertices would all seem further out on a bend. On the coarsest lumen-synth helices this
+/// s²/2 · b aside (b its curvature vector, given to the walk), without which the outer
+/// wall's vertices would all seem further out on a bend. On the coarsest lumen-synth helices this
 /// takes the error from 0.8% to 0.05% of the radius.
 ///
 /// Returns the area centroid and area, and moves `points` onto the wall; `None` (and

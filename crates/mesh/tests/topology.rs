@@ -2,7 +2,7 @@
 
 use std::collections::{BTreeMap, BTreeSet};
 
-use lumen_mesh::{Components, HalfEdgeId, Mesh, Topology, VertexId};
+use lumen_mesh::{Components, FaceId, HalfEdgeId, Mesh, Topology, VertexId};
 use proptest::prelude::*;
 
 /// Everything recomputed with ordered maps and plain loops.
@@ -213,17 +213,30 @@ fn out_of_range_index_names_the_face() {
         Mesh { positions: vec![[0.0; 3]; 3].into(), triangles: vec![[0, 1, 2], [0, 1, 7]].into() };
     let err = Topology::build(&mesh).unwrap_err();
     assert_eq!(err, lumen_mesh::MeshError::IndexOutOfRange { face: 1, vertex: 7, vertex_count: 3 });
-    // Many faces, split among the threads: the first bad face is named, whichever thread
-    // read it, and a degenerate face before it changes nothing.
+}
+
+#[test]
+fn the_faces_are_checked_in_order_whichever_thread_reads_them() {
+    // Eight threads' chunks of 1,250 faces each (two threads': 5,000).
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(8).build().unwrap();
     let mut triangles = vec![[0, 1, 2]; 10_000];
-    triangles[100] = [0, 0, 2];
-    triangles[9_000] = [9, 1, 2];
-    triangles[7_000] = [0, 1, 8];
-    let mesh = Mesh { positions: vec![[0.0; 3]; 3].into(), triangles: triangles.into() };
-    let err = Topology::build(&mesh).unwrap_err();
+    for f in [100, 2_600, 6_000, 9_999] {
+        triangles[f] = [1, 2, 1];
+    }
+    let positions = vec![[0.0; 3]; 3];
+    let mesh = Mesh { positions: positions.clone().into(), triangles: triangles.clone().into() };
+    let topology = pool.install(|| Topology::build(&mesh)).unwrap();
+    let expected: Vec<FaceId> = [100, 2_600, 6_000, 9_999].map(FaceId).into();
+    assert_eq!(topology.degenerate_faces(), &expected[..]);
+    // The first bad face is named, and in it the first bad index; the degenerate faces
+    // before it change nothing.
+    triangles[3_000] = [0, 9, 8];
+    triangles[9_000] = [7, 1, 2];
+    let mesh = Mesh { positions: positions.into(), triangles: triangles.into() };
+    let err = pool.install(|| Topology::build(&mesh)).unwrap_err();
     assert_eq!(
         err,
-        lumen_mesh::MeshError::IndexOutOfRange { face: 7_000, vertex: 8, vertex_count: 3 }
+        lumen_mesh::MeshError::IndexOutOfRange { face: 3_000, vertex: 9, vertex_count: 3 }
     );
 }
 

@@ -80,7 +80,8 @@ impl VertexRuns {
 ///
 /// The pass that counts the corners also checks them, as it reads every index anyway: the
 /// first face with an index out of range is an error ([`MeshError::IndexOutOfRange`]), and
-/// the degenerate faces are returned, ascending.
+/// the degenerate faces are returned, ascending. The caller has checked that the faces'
+/// half-edge ids fit in u32.
 pub(crate) fn vertex_half_edges(mesh: &Mesh) -> Result<(VertexRuns, Vec<FaceId>), MeshError> {
     match mesh.triangles.is_borrowed() {
         true => build::<true>(mesh),
@@ -120,7 +121,10 @@ fn build<const CHECKED: bool>(mesh: &Mesh) -> Result<(VertexRuns, Vec<FaceId>), 
                     continue;
                 }
                 for v in t {
-                    count[v as usize] += 1;
+                    // Checked above, but a panic must not hang on the copy being read once.
+                    if let Some(c) = count.get_mut(v as usize) {
+                        *c += 1;
+                    }
                 }
             }
             Counted { count, degenerate, out_of_range: None }
