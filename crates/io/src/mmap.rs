@@ -38,9 +38,11 @@ impl FileBytes {
             // SAFETY: the map is read-only and private to this process; the remaining hazard
             // is another process modifying the file underneath us (see the doc comment),
             // which can corrupt what we read but not memory we own.
-            // Populated: the whole file is read, and one pre-faulting mmap call costs far
-            // less than a page fault per 4 KiB (a fifth of the load time of a 50 MB STL).
-            if let Ok(map) = unsafe { memmap2::MmapOptions::new().populate().map(&file) } {
+            // Not populated: the kernel maps the pages around each fault (16 at a time), and
+            // the readers' threads fault their own parts in parallel, where one populating
+            // call maps the whole file on one thread (the 1M colon's PLY read in 6.7-9.7 ms
+            // populated, 5.2-7.2 not; cold from disk, the same).
+            if let Ok(map) = unsafe { memmap2::MmapOptions::new().map(&file) } {
                 #[cfg(unix)]
                 {
                     // Only a hint; failure changes nothing but read-ahead.
