@@ -68,7 +68,9 @@ pub(crate) fn weld_corners(
     for p in 0..parts {
         starts[p + 1] = starts[p] + counts.iter().map(|c| c[p] as usize).sum::<usize>();
     }
-    let mut order = vec![Entry { key: [0; 3], corner: 0 }; n];
+    // Zeroed, not filled: a fresh allocation's zero pages come in where each is first written,
+    // on every thread, rather than all at once on one (48 MB for a 1M-triangle STL).
+    let mut order: Vec<Entry> = bytemuck::zeroed_vec(n);
     {
         // Each chunk writes its own disjoint slice of every partition; split `order` into
         // those slices up front so the writes need no synchronisation.
@@ -94,7 +96,7 @@ pub(crate) fn weld_corners(
 
     // Per partition: the first corner with each position. `first[i] <= i` for every corner.
     // Relaxed atomics only so that partitions can store their disjoint corners directly.
-    let first: Vec<AtomicU32> = (0..n).map(|_| AtomicU32::new(0)).collect();
+    let first: Vec<AtomicU32> = bytemuck::zeroed_vec(n);
     (0..parts).into_par_iter().for_each(|p| {
         let members = &order[starts[p]..starts[p + 1]];
         let size = (2 * members.len()).next_power_of_two().max(2);
@@ -164,7 +166,7 @@ pub(crate) fn weld_corners(
     Ok((positions, resolved))
 }
 
-#[derive(Clone, Copy)]
+#[derive(Clone, Copy, bytemuck::Zeroable)]
 struct Entry {
     key: [u32; 3],
     corner: u32,
