@@ -10,9 +10,15 @@ use super::header::{Kind, Scalar};
 pub(super) fn vertices(block: &[u8]) -> Vec<[f32; 3]> {
     debug_assert_eq!(block.len() % 12, 0);
     if cfg!(target_endian = "little") {
-        // The file bytes are not 4-byte aligned in general, so copy rather than cast in place.
+        // The file bytes are not 4-byte aligned in general, so copy rather than cast in place;
+        // in blocks on every thread, as the copy is where the file's pages and the fresh
+        // buffer's are first touched.
+        const BLOCK: usize = 12 << 14;
         let mut positions = vec![[0f32; 3]; block.len() / 12];
-        bytemuck::cast_slice_mut::<[f32; 3], u8>(&mut positions).copy_from_slice(block);
+        bytemuck::cast_slice_mut::<[f32; 3], u8>(&mut positions)
+            .par_chunks_mut(BLOCK)
+            .zip(block.par_chunks(BLOCK))
+            .for_each(|(to, from)| to.copy_from_slice(from));
         positions
     } else {
         block
