@@ -137,18 +137,38 @@ fn build<const CHECKED: bool>(mesh: &Mesh) -> Result<(VertexRuns, Vec<FaceId>), 
         counted.iter().flat_map(|c| c.degenerate.iter().copied()).collect();
     let mut cursors: Vec<Vec<u32>> = counted.into_iter().map(|c| c.count).collect();
 
-    // Turn the per-chunk counts into per-chunk write cursors and the shared offsets.
-    let mut offsets = Vec::with_capacity(n + 1);
-    offsets.push(0u32);
-    let mut total = 0u32;
-    for v in 0..n {
-        for c in cursors.iter_mut() {
-            let k = c[v];
-            c[v] = total;
-            total += k;
-        }
-        offsets.push(total);
+    // Turn the per-chunk counts into per-chunk write cursors and the shared offsets, a block
+    // of vertices to a task: each block's corners counted, then each block's running total
+    // taken on from the blocks' before it.
+    const BLOCK: usize = 1 << 15;
+    let blocks = n.div_ceil(BLOCK);
+    let sums: Vec<u32> = (0..blocks)
+        .into_par_iter()
+        .map(|b| {
+            let range = b * BLOCK..((b + 1) * BLOCK).min(n);
+            cursors.iter().map(|c| c[range.clone()].iter().sum::<u32>()).sum()
+        })
+        .collect();
+    let starts = sums.iter().scan(0u32, |total, &s| Some(std::mem::replace(total, *total + s)));
+    let starts: Vec<u32> = starts.collect();
+    let mut offsets = vec![0u32; n + 1];
+    let mut parts: Vec<Vec<&mut [u32]>> = (0..blocks).map(|_| Vec::new()).collect();
+    for c in cursors.iter_mut() {
+        c.chunks_mut(BLOCK).zip(parts.iter_mut()).for_each(|(block, part)| part.push(block));
     }
+    parts.into_par_iter().zip(offsets[1..].par_chunks_mut(BLOCK)).zip(starts).for_each(
+        |((mut part, out), mut total)| {
+            for (i, end) in out.iter_mut().enumerate() {
+                for c in part.iter_mut() {
+                    let k = c[i];
+                    c[i] = total;
+                    total += k;
+                }
+                *end = total;
+            }
+        },
+    );
+    let total = offsets[n];
 
     // Where chunk k's writes for vertex v must end: where chunk k + 1's start, or the run's end.
     let ends: Vec<Vec<u32>> = match CHECKED {
