@@ -38,10 +38,9 @@ impl FileBytes {
             // SAFETY: the map is read-only and private to this process; the remaining hazard
             // is another process modifying the file underneath us (see the doc comment),
             // which can corrupt what we read but not memory we own.
-            // Not populated: the kernel maps the pages around each fault (16 at a time), and
-            // the readers' threads fault their own parts in parallel, where one populating
-            // call maps the whole file on one thread (the 1M colon's PLY read in 6.7-9.7 ms
-            // populated, 5.2-7.2 not; cold from disk, the same).
+            // Not populated: the kernel maps the pages round each fault 16 at a time, and the
+            // binary PLY and STL readers decode on every thread, each faulting in its own part
+            // (one populating call maps the whole file on one thread; docs/performance.md).
             if let Ok(map) = unsafe { memmap2::MmapOptions::new().map(&file) } {
                 #[cfg(unix)]
                 {

@@ -210,7 +210,7 @@ proptest! {
 #[test]
 fn a_grid_past_one_offset_block_equals_the_reference() {
     // 201 x 171 vertices: the runs' offsets are found in blocks of 32,768 vertices, and a
-    // block's running total starts from the blocks' before it.
+    // block's running total starts from the blocks before it.
     let drop: Vec<bool> = (0..68_000).map(|i| i % 97 == 0).collect();
     assert_matches_reference(&holey_grid(200, 170, &drop));
 }

@@ -137,9 +137,9 @@ fn build<const CHECKED: bool>(mesh: &Mesh) -> Result<(VertexRuns, Vec<FaceId>), 
         counted.iter().flat_map(|c| c.degenerate.iter().copied()).collect();
     let mut cursors: Vec<Vec<u32>> = counted.into_iter().map(|c| c.count).collect();
 
-    // Turn the per-chunk counts into per-chunk write cursors and the shared offsets, a block
-    // of vertices to a task: each block's corners counted, then each block's running total
-    // taken on from the blocks' before it.
+    // Turn the per-chunk counts into per-chunk write cursors and the shared offsets. In
+    // parallel blocks (one pass over every vertex on one thread was a sixth of the build):
+    // each block's corners counted, then each block's running total from those before it.
     const BLOCK: usize = 1 << 15;
     let blocks = n.div_ceil(BLOCK);
     let sums: Vec<u32> = (0..blocks)
