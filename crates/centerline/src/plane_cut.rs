@@ -93,13 +93,14 @@ pub(crate) fn cut_polygon_listed(
     // each face is crossed by exactly zero or two of its edges.
     let above = |v: u32| plane.side(pos(v)) >= 0.0;
     let tri = &mesh.triangles;
-    let crossing = |pa: DVec3, da: f64, pb: DVec3, db: f64| pa + (pb - pa) * (da / (da - db));
+    // Where the edge from `pa` (side `da`) to `pb` crosses, and how far along it.
+    let crossing = |pa: DVec3, da: f64, pb: DVec3, db: f64| {
+        let t = da / (da - db);
+        (pa + (pb - pa) * t, t)
+    };
     let bend = wall.as_ref().map_or(DVec3::ZERO, |w| w.0);
     let axis = |p: DVec3| axis_distance(p, plane, bend);
-    let along = |da: f64, ra: f64, db: f64, rb: f64| {
-        let t = da / (da - db);
-        (1.0 - t) * ra + t * rb
-    };
+    let along = |t: f64, ra: f64, rb: f64| (1.0 - t) * ra + t * rb;
 
     let start = first_crossing(mesh, topology, plane, seed, &above)?;
     // The entry edge u -> v of the current face, with its ends' positions and sides, carried
@@ -118,12 +119,13 @@ pub(crate) fn cut_polygon_listed(
     // faces as its ring has vertices), else a small cut's worth.
     let room = edges.as_deref().map_or(64, Vec::capacity).max(64);
     let mut points: Vec<DVec3> = Vec::with_capacity(room);
-    points.push(crossing(pu, du, pv, dv));
+    let (p, t) = crossing(pu, du, pv, dv);
+    points.push(p);
     if let Some(e) = edges.as_deref_mut() {
         e.push([u, v]);
     }
     if let Some((_, r)) = wall.as_mut() {
-        r.push(along(du, ru, dv, rv));
+        r.push(along(t, ru, rv));
     }
     let mut entry = start;
     let mut apex = VertexId::NONE;
@@ -159,21 +161,23 @@ pub(crate) fn cut_polygon_listed(
         }
         // The twin runs the other way: w -> v, or u -> w.
         if through_vw {
-            points.push(crossing(pv, dv, pw, dw));
+            let (p, t) = crossing(pv, dv, pw, dw);
+            points.push(p);
             if let Some(e) = edges.as_deref_mut() {
                 e.push([v, w]);
             }
             if let Some((_, r)) = wall.as_mut() {
-                r.push(along(dv, rv, dw, rw));
+                r.push(along(t, rv, rw));
             }
             (u, pu, du, ru) = (w, pw, dw, rw);
         } else {
-            points.push(crossing(pw, dw, pu, du));
+            let (p, t) = crossing(pw, dw, pu, du);
+            points.push(p);
             if let Some(e) = edges.as_deref_mut() {
                 e.push([w, u]);
             }
             if let Some((_, r)) = wall.as_mut() {
-                r.push(along(dw, rw, du, ru));
+                r.push(along(t, rw, ru));
             }
             (v, pv, dv, rv) = (w, pw, dw, rw);
         }

@@ -15,8 +15,8 @@ use crate::plane_cut::{next, Plane};
 /// angle, which a circle about the origin is and the polygon's own chords again are not.
 /// The axis bends: a vertex a distance s off the plane is measured from the axis point
 /// s²/2 · b aside (b its curvature vector, given to the walk), without which the outer
-/// wall's vertices would all seem further out on a bend. On the coarsest lumen-synth helices this
-/// takes the error from 0.8% to 0.05% of the radius.
+/// wall's vertices would all seem further out on a bend. On the coarsest lumen-synth
+/// helices this takes the error from 0.8% to 0.05% of the radius.
 ///
 /// Returns the area centroid and area, and moves `points` onto the wall; `None` (and
 /// `points` left as they are) when the section is not star-shaped about the origin, or comes

@@ -110,8 +110,8 @@ fn build<const CHECKED: bool>(mesh: &Mesh) -> Result<(VertexRuns, Vec<FaceId>), 
             let first_face = k * chunk_len;
             let mut count = vec![0u32; n];
             let mut degenerate = Vec::new();
+            // Each face copied, read once: borrowed faces can change under another thread.
             for (i, &t) in part.iter().enumerate() {
-                // Read once: borrowed faces can change under another thread's writes.
                 let f = (first_face + i) as u32;
                 if let Some(&v) = t.iter().find(|&&v| v as usize >= n) {
                     return Counted { count, degenerate, out_of_range: Some((f, v)) };
@@ -121,7 +121,7 @@ fn build<const CHECKED: bool>(mesh: &Mesh) -> Result<(VertexRuns, Vec<FaceId>), 
                     continue;
                 }
                 for v in t {
-                    // Checked above, but a panic must not hang on the copy being read once.
+                    // Checked above; guarded all the same, so that no panic rests on the copy.
                     if let Some(c) = count.get_mut(v as usize) {
                         *c += 1;
                     }
@@ -149,8 +149,12 @@ fn build<const CHECKED: bool>(mesh: &Mesh) -> Result<(VertexRuns, Vec<FaceId>), 
             cursors.iter().map(|c| c[range.clone()].iter().sum::<u32>()).sum()
         })
         .collect();
-    let starts = sums.iter().scan(0u32, |total, &s| Some(std::mem::replace(total, *total + s)));
-    let starts: Vec<u32> = starts.collect();
+    let mut starts = Vec::with_capacity(blocks);
+    let mut total = 0u32;
+    for s in sums {
+        starts.push(total);
+        total += s;
+    }
     let mut offsets = vec![0u32; n + 1];
     let mut parts: Vec<Vec<&mut [u32]>> = (0..blocks).map(|_| Vec::new()).collect();
     for c in cursors.iter_mut() {
@@ -168,7 +172,7 @@ fn build<const CHECKED: bool>(mesh: &Mesh) -> Result<(VertexRuns, Vec<FaceId>), 
             }
         },
     );
-    let total = offsets[n];
+    debug_assert_eq!(total, offsets[n]);
 
     // Where chunk k's writes for vertex v must end: where chunk k + 1's start, or the run's end.
     let ends: Vec<Vec<u32>> = match CHECKED {
