@@ -40,6 +40,7 @@
 
 mod atomic;
 mod buffers;
+mod decimal;
 mod error;
 mod frame;
 mod mmap;

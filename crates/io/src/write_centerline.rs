@@ -6,6 +6,7 @@ use std::path::Path;
 use lumen_centerline::{Centerline, CenterlineTree};
 
 use crate::atomic::write_atomic;
+use crate::decimal::push_f64;
 use crate::IoError;
 
 /// How [`write_centerline_to`] encodes a centerline.
@@ -206,6 +207,7 @@ fn csv(w: &mut dyn Write, tree: &CenterlineTree) -> io::Result<()> {
         "x,y,z,radius,arc_length,section_radius,tx,ty,tz,branch,parent,curvature,torsion,\
          section_area"
     )?;
+    let mut line = Vec::with_capacity(512);
     for (b, cl) in tree.branches.iter().enumerate() {
         let parent = parent_id(tree.parents[b]);
         let g = cl.point_geometry();
@@ -213,7 +215,19 @@ fn csv(w: &mut dyn Write, tree: &CenterlineTree) -> io::Result<()> {
             let ([x, y, z], [tx, ty, tz]) = (cl.points[i], cl.tangents[i]);
             let (r, s, q) = (cl.radii[i], cl.arc_length[i], cl.section_radii[i]);
             let (k, t, a) = (g.curvature[i], g.torsion[i], cl.section_areas[i]);
-            writeln!(w, "{x},{y},{z},{r},{s},{q},{tx},{ty},{tz},{b},{parent},{k},{t},{a}")?;
+            line.clear();
+            for v in [x, y, z, r, s, q, tx, ty, tz] {
+                push_f64(&mut line, v);
+                line.push(b',');
+            }
+            write!(line, "{b},{parent},")?;
+            for v in [k, t] {
+                push_f64(&mut line, v);
+                line.push(b',');
+            }
+            push_f64(&mut line, a);
+            line.push(b'\n');
+            w.write_all(&line)?;
         }
     }
     Ok(())
