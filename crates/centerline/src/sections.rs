@@ -130,6 +130,9 @@ pub(crate) struct Joins {
 }
 
 const NONE: u32 = u32::MAX;
+/// How many neighbours earlier in its level a vertex's joins list in the front's loop (a
+/// ring's vertex has one or two).
+const SAME: usize = 16;
 /// A vertex the front does not enter (held or blocked), until the end of the pass.
 const HELD: u32 = NONE - 1;
 
@@ -180,10 +183,13 @@ pub(crate) fn joined_sections(
         for i in a..end as u32 {
             prefetch_ahead(topology, &queue, i as usize, len);
             dsu.push(i);
-            let mut root = i;
             // The neighbour is written at the end of the queue whether new or not (a branch
-            // on it is a coin toss); one in the level before counts without a branch too.
+            // on it is a coin toss); one in the level before counts without a branch too, and
+            // one earlier in this level is listed for the joins after the loop: a branch on it
+            // in the loop, mispredicted, threw away the loads the loop had in flight.
             let (mut lo, mut hi) = (NONE, 0);
+            let mut same = [0u32; SAME];
+            let mut count = 0;
             topology.for_each_neighbour(queue[i as usize], |w| {
                 let j = pos[w.idx()];
                 let new = j == NONE;
@@ -193,13 +199,30 @@ pub(crate) fn joined_sections(
                 let earlier = j.wrapping_sub(before) < a - before;
                 lo = lo.min(if earlier { j } else { NONE });
                 hi = hi.max(if earlier { j } else { 0 });
-                if j.wrapping_sub(a) < i - a {
-                    let other = find(&mut dsu, j);
-                    dsu[root.max(other) as usize] = root.min(other);
-                    root = root.min(other);
-                }
+                same[count % SAME] = j;
+                count += (j.wrapping_sub(a) < i - a) as usize;
             });
             up.push((lo, if lo == NONE { 0 } else { hi }));
+            let mut root = i;
+            let mut join = |j: u32| {
+                let other = find(&mut dsu, j);
+                dsu[root.max(other) as usize] = root.min(other);
+                root = root.min(other);
+            };
+            if count <= SAME {
+                same[..count].iter().for_each(|&j| join(j));
+            } else {
+                // More than the list holds (a vertex of many faces): the same neighbours, in
+                // the same order, again.
+                let mut all = Vec::with_capacity(count);
+                topology.for_each_neighbour(queue[i as usize], |w| {
+                    let j = pos[w.idx()];
+                    if j.wrapping_sub(a) < i - a {
+                        all.push(j);
+                    }
+                });
+                all.into_iter().for_each(join);
+            }
         }
         (before, start) = (a, end);
     }
@@ -238,11 +261,74 @@ fn prefetch_ahead(topology: &Topology, queue: &[VertexId], i: usize, len: usize)
 
 #[cfg(test)]
 mod tests {
-    use lumen_mesh::{Topology, VertexId};
+    use lumen_mesh::{Mesh, Topology, VertexId};
 
-    use super::{joined_sections, sections, NONE};
+    use super::{joined_sections, sections, NONE, SAME};
     use crate::clustering::EndSections;
+    use crate::cycles::find;
     use crate::holes::tests::cylinder;
+
+    #[test]
+    fn the_joins_are_each_levels_pieces_and_each_vertexs_span_in_the_level_before() {
+        // Spikes v_j on a loop u_j, joined to one another through c alone (each by a face
+        // with a vertex x_j beyond); c comes last into their level, from the last u, with more
+        // of them before it than the front's list holds, and it is all that makes them one
+        // piece.
+        let n = 20;
+        let (u, v, x, c, y) =
+            (|j: u32| j % n, |j: u32| n + j, |j: u32| 2 * n + j, 3 * n, 3 * n + 1);
+        let mut triangles: Vec<[u32; 3]> = (0..n).map(|j| [u(j), u(j + 1), v(j)]).collect();
+        triangles.extend((0..n).map(|j| [v(j), c, x(j)]));
+        triangles.push([u(n - 1), c, y]);
+        let positions = (0..3 * n + 2).map(|i| [i as f32, (i * i) as f32, 0.0]).collect();
+        let mesh = Mesh::new(positions, triangles).unwrap();
+        let topology = Topology::build(&mesh).unwrap();
+        let ends = EndSections { inlet: (0..n).map(VertexId).collect(), outlet: Vec::new() };
+        let (s, mut joins) = joined_sections(&mesh, &topology, &ends, &[]);
+        let front = &s.as_csr().values()[..joins.dsu.len()];
+        let offsets = s.as_csr().offsets();
+        let pos = |v: VertexId| front.iter().position(|&w| w == v).map(|i| i as u32);
+        let mut most_earlier = 0;
+        for k in 0..offsets.len() - 1 {
+            let (a, b) = (offsets[k], offsets[k + 1].min(front.len() as u32));
+            let within = |v: VertexId| pos(v).filter(|&j| (a..b).contains(&j));
+            // The level's pieces by a search over its own edges: each root is the piece's
+            // lowest position.
+            let mut root = vec![NONE; (b - a) as usize];
+            for start in a..b {
+                if root[(start - a) as usize] != NONE {
+                    continue;
+                }
+                let mut stack = vec![start];
+                root[(start - a) as usize] = start;
+                while let Some(i) = stack.pop() {
+                    topology.for_each_neighbour(front[i as usize], |w| {
+                        if let Some(j) = within(w) {
+                            if root[(j - a) as usize] == NONE {
+                                root[(j - a) as usize] = start;
+                                stack.push(j);
+                            }
+                        }
+                    });
+                }
+            }
+            for i in a..b {
+                assert_eq!(find(&mut joins.dsu, i), root[(i - a) as usize], "position {i}");
+                let (mut lo, mut hi, mut earlier) = (NONE, 0, 0);
+                topology.for_each_neighbour(front[i as usize], |w| {
+                    let j = pos(w).unwrap_or(NONE);
+                    if k > 0 && (offsets[k - 1]..a).contains(&j) {
+                        (lo, hi) = (lo.min(j), hi.max(j));
+                    }
+                    earlier += usize::from((a..i).contains(&j));
+                });
+                assert_eq!(joins.up[i as usize], (lo, if lo == NONE { 0 } else { hi }), "{i}");
+                most_earlier = most_earlier.max(earlier);
+            }
+        }
+        assert_eq!(find(&mut joins.dsu, pos(VertexId(c)).unwrap()), offsets[1], "one piece");
+        assert!(most_earlier > SAME, "{most_earlier}: the list's overflow is not exercised");
+    }
 
     #[test]
     fn the_joined_front_keeps_the_plain_fronts_levels_and_positions() {
