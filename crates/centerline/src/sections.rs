@@ -130,8 +130,8 @@ pub(crate) struct Joins {
 }
 
 const NONE: u32 = u32::MAX;
-/// How many neighbours earlier in its level a vertex's joins list in the front's loop (a
-/// ring's vertex has one or two).
+/// The room in the front's loop for a vertex's neighbours earlier in its level, listed for
+/// its joins: it holds fewer than this many (a ring's vertex has one or two).
 const SAME: usize = 16;
 /// A vertex the front does not enter (held or blocked), until the end of the pass.
 const HELD: u32 = NONE - 1;
@@ -209,11 +209,13 @@ pub(crate) fn joined_sections(
                 dsu[root.max(other) as usize] = root.min(other);
                 root = root.min(other);
             };
-            if count <= SAME {
+            // Every neighbour is written at `count`: once it reaches SAME, one that does not
+            // count lands on the first listed.
+            if count < SAME {
                 same[..count].iter().for_each(|&j| join(j));
             } else {
-                // More than the list holds (a vertex of many faces): the same neighbours, in
-                // the same order, again.
+                // As many as the list holds or more (a vertex of many faces): the same
+                // neighbours, in the same order, again.
                 let mut all = Vec::with_capacity(count);
                 topology.for_each_neighbour(queue[i as usize], |w| {
                     let j = pos[w.idx()];
@@ -271,10 +273,20 @@ mod tests {
     #[test]
     fn the_joins_are_each_levels_pieces_and_each_vertexs_span_in_the_level_before() {
         // Spikes v_j on a loop u_j, joined to one another through c alone (each by a face
-        // with a vertex x_j beyond); c comes last into their level, from the last u, with more
-        // of them before it than the front's list holds, and it is all that makes them one
-        // piece.
-        let n = 20;
+        // with a vertex x_j beyond); c comes last into their level, from the last u, with
+        // about n of them before it: as many as the front's list holds, and fewer and more.
+        let mut earlier_counts = Vec::new();
+        for n in (SAME as u32 - 2..=SAME as u32 + 3).chain([3 * SAME as u32]) {
+            earlier_counts.push(check_joins_on_spikes(n));
+        }
+        assert!(earlier_counts.contains(&(SAME - 1)), "{earlier_counts:?}");
+        assert!(earlier_counts.contains(&SAME), "{earlier_counts:?}");
+        assert!(earlier_counts.iter().any(|&c| c > SAME), "{earlier_counts:?}");
+    }
+
+    /// The joins on the spikes of `n` checked against a search over each level's own edges;
+    /// returns the most neighbours earlier in its level any vertex has.
+    fn check_joins_on_spikes(n: u32) -> usize {
         let (u, v, x, c, y) =
             (|j: u32| j % n, |j: u32| n + j, |j: u32| 2 * n + j, 3 * n, 3 * n + 1);
         let mut triangles: Vec<[u32; 3]> = (0..n).map(|j| [u(j), u(j + 1), v(j)]).collect();
@@ -327,7 +339,7 @@ mod tests {
             }
         }
         assert_eq!(find(&mut joins.dsu, pos(VertexId(c)).unwrap()), offsets[1], "one piece");
-        assert!(most_earlier > SAME, "{most_earlier}: the list's overflow is not exercised");
+        most_earlier
     }
 
     #[test]

@@ -3,11 +3,11 @@
 /// Appends `v` to `out` exactly as `write!(out, "{v}")` would: the shortest digits that read
 /// back as `v`, positional, never with an exponent (`1e-7` is `0.0000001`, `1.0` is `1`).
 ///
-/// With zmij finding the same shortest digits this takes a third of the time std's
-/// formatter does (52 ns a value against 160, host loaded), and the CSV of a 1M-triangle
-/// colon's `--method paper` line has 19,000 values. zmij writes an exponent outside some
-/// range; such output is rewritten in `{}`'s notation. `display_matches_std` checks against
-/// std on random and edge values.
+/// With zmij finding the shortest digits (a tie aside: see `short`) this takes a third of
+/// the time std's formatter does (52 ns a value against 160, host loaded), and the CSV of a
+/// 1M-triangle colon's `--method paper` line has 19,000 values. zmij writes an exponent
+/// outside some range; such output is rewritten in `{}`'s notation. `display_matches_std`
+/// checks against std on random and edge values.
 pub(crate) fn push_f64(out: &mut Vec<u8>, v: f64) {
     if short(v) {
         // std rounds a tie half up, zmij to even: the slow path.
@@ -17,25 +17,19 @@ pub(crate) fn push_f64(out: &mut Vec<u8>, v: f64) {
     }
     let mut buffer = zmij::Buffer::new();
     let printed = buffer.format(v).as_bytes();
-    if !v.is_finite() {
-        // "NaN", "inf" and "-inf", as std writes them.
-        out.extend_from_slice(printed);
-        return;
-    }
-    if !printed.contains(&b'e') {
-        // Positional already: only an integer's ".0" is not `{}`'s.
+    // zmij writes NaN and the infinities as std does, and positional notation where the
+    // first digit's decimal exponent is -5 to 15; there `{}` differs only by an integer's
+    // ".0".
+    let Some(e) = printed.iter().position(|&c| c == b'e') else {
         out.extend_from_slice(printed.strip_suffix(b".0").unwrap_or(printed));
         return;
-    }
-    let (negative, printed) = match printed.split_first() {
+    };
+    let (negative, mantissa) = match printed[..e].split_first() {
         Some((b'-', rest)) => (true, rest),
-        _ => (false, printed),
+        _ => (false, &printed[..e]),
     };
-    let (mantissa, exponent) = match printed.iter().position(|&c| c == b'e') {
-        Some(e) => (&printed[..e], parse_exponent(&printed[e + 1..])),
-        None => (printed, 0),
-    };
-    // The digits alone, and where the decimal point falls among them.
+    // The digits (no leading or trailing zero in this form), and where the decimal point
+    // falls among them.
     let dot = mantissa.iter().position(|&c| c == b'.').unwrap_or(mantissa.len());
     let mut digits = [0u8; 24];
     let mut n = 0;
@@ -43,17 +37,9 @@ pub(crate) fn push_f64(out: &mut Vec<u8>, v: f64) {
         digits[n] = c;
         n += 1;
     }
-    let mut point = dot as i64 + exponent;
-    let lead = digits[..n].iter().take_while(|&&c| c == b'0').count().min(n - 1);
-    let digits = &digits[lead..n];
-    point -= lead as i64;
-    let digits = &digits[..digits.len() - digits.iter().rev().take_while(|&&c| c == b'0').count()];
+    let (digits, point) = (&digits[..n], dot as i64 + parse_exponent(&printed[e + 1..]));
     if negative {
         out.push(b'-');
-    }
-    if digits.is_empty() {
-        out.push(b'0');
-        return;
     }
     let len = digits.len() as i64;
     if point <= 0 {
@@ -71,9 +57,10 @@ pub(crate) fn push_f64(out: &mut Vec<u8>, v: f64) {
 }
 
 /// Whether `v`'s exact decimal value has at most 18 significant digits (0.5, 0.375, 2^-26),
-/// the only values where two candidates of the shortest length can be equally close: an
-/// integer of 18 digits is even (above 2^53 every double is), so `v` is odd m times 2^-k,
-/// which is m 5^k over 10^k. Computed values are nearly never such.
+/// the only values where two candidates of the shortest length can be equally close: a tie
+/// needs the exact value to end in a 5 one place past the candidates. An integer cannot (its
+/// ulp divides it, too coarse a step for two candidates there), so `v` is odd m times 2^-k,
+/// k >= 1, and its digits are m 5^k's. Computed values are nearly never such.
 fn short(v: f64) -> bool {
     let bits = v.to_bits();
     let (biased, fraction) = ((bits >> 52) & 0x7ff, bits & ((1u64 << 52) - 1));
@@ -85,7 +72,7 @@ fn short(v: f64) -> bool {
     let zeros = mantissa.trailing_zeros();
     let exponent = biased.max(1) as i64 - 1075 + i64::from(zeros);
     let k = -exponent;
-    (1..=26).contains(&k)
+    (1..=25).contains(&k)
         && u128::from(mantissa >> zeros) * 5u128.pow(k as u32) < 1_000_000_000_000_000_000
 }
 
