@@ -62,7 +62,11 @@ fn read_binary(bytes: &[u8]) -> Result<Buffers, IoError> {
         let value = corner(i).into_iter().find(|c| !c.is_finite()).unwrap_or(f32::NAN);
         IoError::NonFinite { element: "triangle", index: (i / 3) as u64, value }
     })?;
-    let triangles = ids.chunks_exact(3).map(|t| [t[0], t[1], t[2]]).collect();
+    // The corners' ids are the triangles already, three to a record: the buffer is taken as
+    // it is (a copy of 12 MB on one thread at 1M triangles), unless its capacity is not a
+    // whole number of triangles.
+    let triangles = bytemuck::allocation::try_cast_vec(ids)
+        .unwrap_or_else(|(_, ids)| ids.chunks_exact(3).map(|t| [t[0], t[1], t[2]]).collect());
     Ok((positions, triangles))
 }
 

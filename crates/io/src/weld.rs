@@ -120,7 +120,7 @@ pub(crate) fn weld_corners(
         }
     });
     drop(order);
-    let first: Vec<u32> = first.into_iter().map(AtomicU32::into_inner).collect();
+    let mut first: Vec<u32> = first.into_iter().map(AtomicU32::into_inner).collect();
 
     // Number the first corners in order, in parallel: count them per chunk, give each chunk
     // its range of ids, then every corner takes its first corner's id.
@@ -156,14 +156,10 @@ pub(crate) fn weld_corners(
             },
         );
     }
-    // First corners have their ids now; the others copy them.
-    let firsts_ids = &ids;
-    let resolved: Vec<u32> = (0..n)
-        .into_par_iter()
-        .with_min_len(1 << 14)
-        .map(|i| firsts_ids[first[i] as usize])
-        .collect();
-    Ok((positions, resolved))
+    // First corners have their ids now; every corner takes its first corner's, in place (a
+    // fresh buffer would be 12 MB more pages to fault in at 1M triangles).
+    first.par_iter_mut().with_min_len(1 << 14).for_each(|f| *f = ids[*f as usize]);
+    Ok((positions, first))
 }
 
 #[derive(Clone, Copy, bytemuck::Zeroable)]
