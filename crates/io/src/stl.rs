@@ -63,7 +63,7 @@ fn read_binary(bytes: &[u8]) -> Result<Buffers, IoError> {
         IoError::NonFinite { element: "triangle", index: (i / 3) as u64, value }
     })?;
     // The corners' ids are the triangles already, three to a record: the buffer is taken as
-    // it is (a copy of 12 MB on one thread at 1M triangles), unless its capacity is not a
+    // it is, not copied (12 MB on one thread at 1M triangles), unless its capacity is not a
     // whole number of triangles.
     let triangles = bytemuck::allocation::try_cast_vec(ids)
         .unwrap_or_else(|(_, ids)| ids.chunks_exact(3).map(|t| [t[0], t[1], t[2]]).collect());
