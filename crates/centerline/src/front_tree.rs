@@ -81,8 +81,8 @@ pub(crate) fn front_tree(
         offsets: &csr.offsets()[..=levels],
         queue: &csr.values()[..csr.offsets()[levels] as usize],
     };
-    let Joins { pos, mut dsu, up } = joins;
-    let graph = front.pieces(&mut dsu, pos);
+    let Joins { pos, mut dsu, up, whole } = joins;
+    let graph = front.pieces(&mut dsu, &whole, pos);
     let nodes = graph.len();
     // The mean edge length (a level's step) is asked where a stub of the front is to be
     // pruned, as on most real and irregular meshes: it is found on another thread while this
@@ -163,7 +163,7 @@ impl Front<'_> {
 
     /// One node per union-find root, numbered level by level (a root is its run's lowest
     /// position, so it is met first), with its vertices.
-    fn pieces(&self, dsu: &mut [u32], pos: Vec<u32>) -> Pieces {
+    fn pieces(&self, dsu: &mut [u32], whole: &[bool], pos: Vec<u32>) -> Pieces {
         let (offsets, queue) = (self.offsets, self.queue);
         let mut node_at = vec![NONE; queue.len()];
         let mut node_level: Vec<u32> = Vec::new();
@@ -172,6 +172,15 @@ impl Front<'_> {
         for k in 0..self.levels() {
             let (a, b) = (offsets[k], offsets[k + 1]);
             let first = node_level.len() as u32;
+            if whole[k] {
+                // One piece (most levels), rooted at the level's first position and already
+                // in order: no search, no sort.
+                node_at[a as usize..b as usize].fill(first);
+                node_level.push(k as u32);
+                node_start.push(a);
+                members[a as usize..b as usize].copy_from_slice(&queue[a as usize..b as usize]);
+                continue;
+            }
             for i in a..b {
                 let root = find(dsu, i);
                 if root == i {
@@ -181,14 +190,8 @@ impl Front<'_> {
                     node_at[i as usize] = node_at[root as usize];
                 }
             }
-            // Counting sort of the level's vertices by node; a level in one piece (the common
-            // case) is already sorted.
+            // Counting sort of the level's vertices by node.
             let count = (node_level.len() as u32 - first) as usize;
-            if count == 1 {
-                node_start.push(a);
-                members[a as usize..b as usize].copy_from_slice(&queue[a as usize..b as usize]);
-                continue;
-            }
             let mut starts = vec![0u32; count + 1];
             for i in a..b {
                 starts[(node_at[i as usize] - first) as usize + 1] += 1;

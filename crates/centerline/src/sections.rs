@@ -127,6 +127,9 @@ pub(crate) struct Joins {
     /// The lowest and highest positions each touches in the level before (`NONE`, 0 for
     /// none).
     pub up: Vec<(u32, u32)>,
+    /// Whether each level is one piece: every position's root is the level's first, which
+    /// the front's tree then need not look for.
+    pub whole: Vec<bool>,
 }
 
 const NONE: u32 = u32::MAX;
@@ -174,12 +177,15 @@ pub(crate) fn joined_sections(
         .collect();
     let mut dsu: Vec<u32> = Vec::with_capacity(n);
     let mut up: Vec<(u32, u32)> = Vec::with_capacity(n);
+    let mut whole = Vec::new();
     let mut offsets: Vec<u32> = vec![0];
     let (mut before, mut start) = (0u32, 0);
     while start < len {
         let end = len;
         offsets.push(end as u32);
         let a = start as u32;
+        // Each vertex comes in as a piece of its own, and each join of two roots is one less.
+        let mut pieces = end - start;
         for i in a..end as u32 {
             prefetch_ahead(topology, &queue, i as usize, len);
             dsu.push(i);
@@ -207,6 +213,7 @@ pub(crate) fn joined_sections(
             let mut join = |j: u32| {
                 let other = find(&mut dsu, j);
                 dsu[root.max(other) as usize] = root.min(other);
+                pieces -= usize::from(other != root);
                 root = root.min(other);
             };
             // Every neighbour is written at `count`: once it reaches SAME, one that does not
@@ -226,6 +233,7 @@ pub(crate) fn joined_sections(
                 all.into_iter().for_each(join);
             }
         }
+        whole.push(pieces == 1);
         (before, start) = (a, end);
     }
     queue.truncate(len);
@@ -239,7 +247,7 @@ pub(crate) fn joined_sections(
         queue.extend_from_slice(&outlet);
         offsets.push(queue.len() as u32);
     }
-    (Sections { sections: Csr::from_parts(offsets, queue) }, Joins { pos, dsu, up })
+    (Sections { sections: Csr::from_parts(offsets, queue) }, Joins { pos, dsu, up, whole })
 }
 
 /// How many vertices ahead of the front's current one the start of its run, and then the run
@@ -324,6 +332,7 @@ mod tests {
                     });
                 }
             }
+            assert_eq!(joins.whole[k], root.iter().all(|&r| r == a), "level {k}");
             for i in a..b {
                 assert_eq!(find(&mut joins.dsu, i), root[(i - a) as usize], "position {i}");
                 let (mut lo, mut hi, mut earlier) = (NONE, 0, 0);
@@ -339,6 +348,8 @@ mod tests {
             }
         }
         assert_eq!(find(&mut joins.dsu, pos(VertexId(c)).unwrap()), offsets[1], "one piece");
+        // The loop and the spikes with c are whole; the x beyond them are not.
+        assert_eq!(&joins.whole[..3], [true, true, false]);
         most_earlier
     }
 
