@@ -46,7 +46,7 @@ pub(crate) fn smooth_tilted(
         .collect();
     let fit = |i: usize, h: f64| -> Option<[DVec3; 3]> {
         let (mut m, mut rhs, mut count) = ([[0.0f64; 3]; 3], [DVec3::ZERO; 3], 0);
-        for j in 1..n - 1 {
+        for j in window(&s, i, h) {
             let sigma = (s[j] - s[i]) / h;
             if sigma.abs() > 1.0 {
                 continue;
@@ -112,6 +112,35 @@ const MAX_TURN: f64 = 0.4;
 /// Largest move of a point by smoothing, in local radii.
 const MAX_SHIFT: f64 = 0.25;
 
+/// The inner points (`1..n - 1` of the `n` arc lengths `s`) that may lie within `h` of point
+/// `i`, where |s_j - s_i| / h <= 1: with the arc lengths finite and `h` positive the offsets
+/// ascend along the line, so those are a run of it, found by bisection rather than by a pass
+/// over the whole line for each point (a long line has thousands); else all of them.
+fn window(s: &[f64], i: usize, h: f64) -> std::ops::Range<usize> {
+    let n = s.len();
+    if !(h > 0.0 && s[n - 1].is_finite()) {
+        return 1..n - 1;
+    }
+    let sigma = |j: usize| (s[j] - s[i]) / h;
+    let first = first_index(1..n - 1, |j| sigma(j) >= -1.0);
+    first..first_index(first..n - 1, |j| sigma(j) > 1.0)
+}
+
+/// The first index of `range` where `holds` is true, where it is false and then true along
+/// the range (its end if it never is).
+fn first_index(range: std::ops::Range<usize>, holds: impl Fn(usize) -> bool) -> usize {
+    let (mut lo, mut hi) = (range.start, range.end);
+    while lo < hi {
+        let mid = lo + (hi - lo) / 2;
+        if holds(mid) {
+            hi = mid;
+        } else {
+            lo = mid + 1;
+        }
+    }
+    lo
+}
+
 fn det3(m: [[f64; 3]; 3]) -> f64 {
     m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1])
         - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
@@ -150,6 +179,43 @@ mod tests {
         let tilted = smooth_tilted(&centroids, &radii, 2.0, false, Some((&d, &normals)));
         assert!(error(&plain) > 5e-4, "the plain fit keeps part of the shift: {}", error(&plain));
         assert!(error(&tilted) < 1e-4, "{}", error(&tilted));
+    }
+
+    #[test]
+    fn the_window_holds_exactly_the_points_within_its_width() {
+        // Arc lengths with repeats (points that coincide), widths down to none.
+        let mut x = 0x2545_f491_4f6c_dd1du64;
+        let mut next = || {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            (x >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for _ in 0..200 {
+            let n = 3 + (next() * 60.0) as usize;
+            let mut s = vec![0.0];
+            for _ in 1..n {
+                let step = if next() < 0.2 { 0.0 } else { next() };
+                s.push(s.last().unwrap() + step);
+            }
+            for i in 1..n - 1 {
+                // Also widths that put a neighbour exactly on the window's edge.
+                let edges = [s[i] - s[i - 1], s[i + 1] - s[i]];
+                for h in [0.0, 1e-300, next() * 0.3, next() * 3.0, 100.0, edges[0], edges[1]] {
+                    // As the fit counts them: a NaN offset (no width, a repeated point) too.
+                    let inside = |j: usize| {
+                        let sigma = (s[j] - s[i]) / h;
+                        sigma.abs() <= 1.0 || sigma.is_nan()
+                    };
+                    let all: Vec<usize> = (1..n - 1).filter(|&j| inside(j)).collect();
+                    let found: Vec<usize> = window(&s, i, h).filter(|&j| inside(j)).collect();
+                    assert_eq!(found, all, "i {i}, h {h}, s {s:?}");
+                    if h > 0.0 {
+                        assert!(window(&s, i, h).all(inside), "a point outside, i {i}, h {h}");
+                    }
+                }
+            }
+        }
     }
 
     #[test]
