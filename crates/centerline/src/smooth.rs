@@ -121,24 +121,9 @@ fn window(s: &[f64], i: usize, h: f64) -> std::ops::Range<usize> {
     if !(h > 0.0 && s[n - 1].is_finite()) {
         return 1..n - 1;
     }
-    let sigma = |j: usize| (s[j] - s[i]) / h;
-    let first = first_index(1..n - 1, |j| sigma(j) >= -1.0);
-    first..first_index(first..n - 1, |j| sigma(j) > 1.0)
-}
-
-/// The first index of `range` where `holds` is true, where it is false and then true along
-/// the range (its end if it never is).
-fn first_index(range: std::ops::Range<usize>, holds: impl Fn(usize) -> bool) -> usize {
-    let (mut lo, mut hi) = (range.start, range.end);
-    while lo < hi {
-        let mid = lo + (hi - lo) / 2;
-        if holds(mid) {
-            hi = mid;
-        } else {
-            lo = mid + 1;
-        }
-    }
-    lo
+    let sigma = |x: f64| (x - s[i]) / h;
+    let first = 1 + s[1..n - 1].partition_point(|&x| sigma(x) < -1.0);
+    first..first + s[first..n - 1].partition_point(|&x| sigma(x) <= 1.0)
 }
 
 fn det3(m: [[f64; 3]; 3]) -> f64 {
